@@ -1,0 +1,1 @@
+# dpnav: the command-line tool (owner: CLI work). Placeholder until it lands.

@@ -1,0 +1,32 @@
+// Path improvement by dynamic programming (paper III.2, eq. 5) and dpnav's
+// improved variant. Pure functions over an immutable checker: thread-safe.
+#ifndef DPNAV_CORE_DP_REFINER_H_
+#define DPNAV_CORE_DP_REFINER_H_
+
+#include "core/collision.h"
+#include "core/geometry.h"
+#include "core/plan_types.h"
+#include "core/stop_condition.h"
+
+namespace dpnav {
+
+// The paper's method: a W x W grid of cells of size c centred on every inner
+// via point; eq. (5) picks the best combination, with the exact collision test
+// on every transition; repeated around the new via points until an iteration
+// gains less than `options.tolerance` or `max_iterations` is reached.
+// `options` must be resolved (no zeros). The result is never longer than
+// `initial` and always free when `initial` is. Returns kOk, or the stop
+// reason (the best path so far is still written to *out).
+PlanOutcome RefineDp(const Polyline& initial, const CollisionChecker& checker,
+                     const DpOptions& options, const StopCondition& stop, Polyline* out,
+                     PlanCounters* counters);
+
+// dpnav's default refinement: the paper's structure made better (see the .cc
+// for the steps). Same contract as RefineDp.
+PlanOutcome RefineDpPlus(const Polyline& initial, const CollisionChecker& checker,
+                         const DpOptions& options, const StopCondition& stop, Polyline* out,
+                         PlanCounters* counters);
+
+}  // namespace dpnav
+
+#endif  // DPNAV_CORE_DP_REFINER_H_

@@ -1,0 +1,1 @@
+# dpnav-server (owned by the server work; see issue 3).

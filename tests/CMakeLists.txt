@@ -1,0 +1,40 @@
+include(GoogleTest)
+
+# Each *_test.cc is its own executable so one area can be built and run alone.
+function(dpnav_add_tests dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
+  foreach(src ${srcs})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src} ${ARGN})
+    target_compile_options(${name} PRIVATE ${DPNAV_WARNINGS})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ${DPNAV_TEST_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      DPNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+      WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES TIMEOUT 600)
+  endforeach()
+endfunction()
+
+set(DPNAV_TEST_LIBS dpnav_core dpnav_testing)
+add_library(dpnav_testing STATIC testing/test_support.cc)
+target_include_directories(dpnav_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(dpnav_testing PRIVATE ${DPNAV_WARNINGS})
+target_compile_definitions(dpnav_testing PRIVATE DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(dpnav_testing PUBLIC dpnav_core GTest::gtest)
+dpnav_add_tests(core)
+
+# Server and client tests: their owners set the libraries these link (see
+# server/CMakeLists.txt and client/CMakeLists.txt, which define the targets).
+if(DPNAV_BUILD_SERVER AND TARGET dpnav_server_lib)
+  set(DPNAV_TEST_LIBS dpnav_core dpnav_testing dpnav_server_lib)
+  dpnav_add_tests(server)
+endif()
+if(DPNAV_BUILD_SERVER AND TARGET dpnav_client)
+  set(DPNAV_TEST_LIBS dpnav_core dpnav_testing dpnav_client)
+  if(TARGET dpnav_server_lib)
+    list(APPEND DPNAV_TEST_LIBS dpnav_server_lib)
+  endif()
+  dpnav_add_tests(client)
+endif()
