@@ -1,3 +1,29 @@
-# The dpnav CLI (batch planning on files needs only core/) and, with the
-# server build, dpnav::client and dpnav-loadtest.
+# client/: dpnav::client (the C++ client library), the dpnav CLI's server
+# commands, dpnav-loadtest, the Python example, and the install/export rules
+# that let other projects find_package(dpnav).
+if(DPNAV_BUILD_SERVER)
+  add_library(dpnav_client STATIC
+    src/client.cc
+    src/map_file.cc)
+  target_include_directories(dpnav_client PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:include>)
+  target_compile_options(dpnav_client PRIVATE ${DPNAV_WARNINGS})
+  target_link_libraries(dpnav_client
+    PUBLIC dpnav_grpc dpnav_proto absl::status absl::statusor absl::time
+    PRIVATE absl::strings absl::str_format absl::synchronization absl::flat_hash_map
+            yaml-cpp Threads::Threads)
+  set_target_properties(dpnav_client PROPERTIES
+    POSITION_INDEPENDENT_CODE ON EXPORT_NAME client)
+  add_library(dpnav::client ALIAS dpnav_client)
+endif()
+
+# The dpnav CLI (owned by the io work); the server commands below are added
+# to its target from here.
 add_subdirectory(cli)
+
+if(DPNAV_BUILD_SERVER)
+  add_subdirectory(loadtest)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/install.cmake)
+  add_subdirectory(python)
+endif()
