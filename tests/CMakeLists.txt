@@ -24,6 +24,11 @@ target_compile_options(dpnav_testing PRIVATE ${DPNAV_WARNINGS})
 target_compile_definitions(dpnav_testing PRIVATE DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dpnav_testing PUBLIC dpnav_core GTest::gtest)
 dpnav_add_tests(core)
+# render_test parses the SVG it renders with expat (Debian: libexpat1-dev).
+if(TARGET render_test)
+  find_package(EXPAT REQUIRED)
+  target_link_libraries(render_test PRIVATE EXPAT::EXPAT)
+endif()
 
 # Server and client tests: their owners set the libraries these link (see
 # server/CMakeLists.txt and client/CMakeLists.txt, which define the targets).
