@@ -1,0 +1,82 @@
+// Geometry behind dp_plus's taut-path steps: which obstacle corners lie in a
+// triangle of three consecutive via points, the convex-hull chain that wraps
+// them, and the "rubber band" pass that pulls a free polyline tight without
+// changing which side of each obstacle it passes.
+//
+// An ObstacleView is built per query from the map's collision checker (rect
+// worlds: its boxes; grids: its blocked cells); it is read-only after Focus()
+// and used by one thread. The free functions are pure.
+#ifndef DPNAV_CORE_INTERNAL_DP_TAUT_H_
+#define DPNAV_CORE_INTERNAL_DP_TAUT_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "core/collision.h"
+#include "core/geometry.h"
+
+namespace dpnav::internal {
+
+class ObstacleView {
+ public:
+  explicit ObstacleView(const CollisionChecker& checker);
+
+  // False for a checker kind the view does not know (then no taut steps).
+  bool supported() const { return rect_ != nullptr || grid_ != nullptr; }
+
+  // Rect worlds: keeps only the boxes that meet `region` (every later
+  // triangle must lie inside it). Grids: nothing to do.
+  void Focus(const Box& region);
+
+  // Appends to *out the corners of every obstacle whose open interior meets
+  // the open triangle (a, b, c) and that lie in the closed triangle strictly
+  // on b's side of the line a-c. Returns how many obstacles (boxes, or runs
+  // of blocked grid cells) meet the triangle; 0 means its interior is free,
+  // so the chord a-c is free whenever a-b and b-c are.
+  int TriangleCorners(const Vec2& a, const Vec2& b, const Vec2& c, std::vector<Vec2>* out) const;
+
+  // Cells (grids) or boxes (rect worlds) looked at so far: a cost measure.
+  uint64_t work() const { return work_; }
+
+ private:
+  int RectCorners(const Vec2 t[3], const Vec2& a, const Vec2& c, double side,
+                  std::vector<Vec2>* out) const;
+  int GridCorners(const Vec2 t[3], const Vec2& a, const Vec2& c, double side,
+                  std::vector<Vec2>* out) const;
+
+  const RectCollisionChecker* rect_ = nullptr;
+  const GridCollisionChecker* grid_ = nullptr;
+  std::vector<Box> boxes_;  // Rect worlds: the focused boxes.
+  mutable uint64_t work_ = 0;
+};
+
+// The vertices strictly between a and c of the chain from a to c along the
+// convex hull of `points` plus a and c, on the side of the line a-c where
+// `side` > 0 means left of a->c. Every point must lie on that side (or on the
+// line). Collinear vertices are dropped. `points` is reordered. Returns false
+// when a or c is not a hull vertex (degenerate input).
+bool HullChain(const Vec2& a, const Vec2& c, double side, std::vector<Vec2>* points,
+               std::vector<Vec2>* chain);
+
+// Consecutive duplicate points removed.
+Polyline Dedup(const Polyline& path);
+
+struct TautStats {
+  int passes = 0;
+  uint64_t collision_checks = 0;
+};
+
+// Pulls `path` (free, endpoints fixed) tight in its homotopy class: every
+// inner via point is replaced by the hull chain of the obstacles inside the
+// triangle it forms with its neighbours (dropped when that triangle is free),
+// pass after pass until nothing changes or `max_passes`. The result bends
+// only at obstacle corners, and at a fixed point it is the shortest path of
+// that class. With `checked`, every replacement is confirmed by the checker
+// first (slower; for the rare numerically degenerate case). Returns false
+// when a pass limit was hit before convergence.
+bool PullTaut(const ObstacleView& view, const CollisionChecker& checker, bool checked,
+              int max_passes, Polyline* path, TautStats* stats);
+
+}  // namespace dpnav::internal
+
+#endif  // DPNAV_CORE_INTERNAL_DP_TAUT_H_

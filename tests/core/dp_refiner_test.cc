@@ -1,0 +1,324 @@
+#include "core/dp_refiner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <random>
+#include <vector>
+
+#include "absl/time/time.h"
+#include "core/collision.h"
+#include "core/internal/dp_taut.h"
+#include "gtest/gtest.h"
+
+namespace dpnav {
+namespace {
+
+DpOptions Paper(double cell, int iterations = 1000) {
+  DpOptions o;
+  o.window = 3;
+  o.cell_size = cell;
+  o.max_iterations = iterations;
+  o.tolerance = 1e-9;
+  return o;
+}
+
+RectWorld RandomRectWorld(std::mt19937* rng, double size, int boxes, double max_side) {
+  std::uniform_real_distribution<double> pos(0, size), side(0.05 * size, max_side);
+  RectWorld w{"random", size, size, {}};
+  for (int k = 0; k < boxes; ++k) {
+    // Integer-ish coordinates, as in the paper worlds (mm).
+    const double x = std::round(pos(*rng)), y = std::round(pos(*rng));
+    const double sx = std::round(side(*rng)), sy = std::round(side(*rng));
+    w.obstacles.push_back(Box{Vec2(x, y), Vec2(std::min(size, x + sx), std::min(size, y + sy))});
+  }
+  return w;
+}
+
+Vec2 RandomFreePoint(std::mt19937* rng, const CollisionChecker& c) {
+  std::uniform_real_distribution<double> ux(c.bounds().min.x(), c.bounds().max.x());
+  std::uniform_real_distribution<double> uy(c.bounds().min.y(), c.bounds().max.y());
+  for (;;) {
+    Vec2 p(ux(*rng), uy(*rng));
+    if (c.PointFree(p)) return p;
+  }
+}
+
+// A coarse 8-connected breadth-first path over an n x n lattice of points,
+// each step a free segment: a stand-in for a skeleton path (free, wiggly,
+// many vertices). Empty when the lattice does not connect s and g.
+Polyline LatticePath(const CollisionChecker& c, const Vec2& s, const Vec2& g, int n) {
+  const Box b = c.bounds();
+  const double hx = b.Width() / n, hy = b.Height() / n;
+  auto node = [&](int i, int j) {
+    return Vec2(b.min.x() + (i + 0.5) * hx, b.min.y() + (j + 0.5) * hy);
+  };
+  auto nearest = [&](const Vec2& p) {
+    int best = -1;
+    double bd = INFINITY;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const double d = (node(i, j) - p).squaredNorm();
+        if (d < bd && c.SegmentFree(p, node(i, j))) bd = d, best = j * n + i;
+      }
+    return best;
+  };
+  const int src = nearest(s), dst = nearest(g);
+  if (src < 0 || dst < 0) return {};
+  std::vector<int> prev(n * n, -2);
+  std::queue<int> q;
+  q.push(src);
+  prev[src] = -1;
+  while (!q.empty()) {
+    const int u = q.front();
+    q.pop();
+    if (u == dst) break;
+    const int ui = u % n, uj = u / n;
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const int vi = ui + di, vj = uj + dj;
+        if ((di == 0 && dj == 0) || vi < 0 || vj < 0 || vi >= n || vj >= n) continue;
+        const int v = vj * n + vi;
+        if (prev[v] != -2 || !c.SegmentFree(node(ui, uj), node(vi, vj))) continue;
+        prev[v] = u;
+        q.push(v);
+      }
+  }
+  if (prev[dst] == -2) return {};
+  Polyline path{g};
+  for (int u = dst; u >= 0; u = prev[u]) path.push_back(node(u % n, u / n));
+  path.push_back(s);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+// Every combination of W x W candidates (W = 3) for the inner via points:
+// the exact optimum one DP sweep must find.
+double BruteForceBest(const Polyline& path, const CollisionChecker& c, double cell) {
+  const int inner = static_cast<int>(path.size()) - 2;
+  std::vector<Vec2> off;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) off.push_back(Vec2(dx * cell, dy * cell));
+  int combos = 1;
+  for (int k = 0; k < inner; ++k) combos *= 9;
+  double best = INFINITY;
+  for (int code = 0; code < combos; ++code) {
+    Polyline p{path.front()};
+    int rest = code;
+    bool ok = true;
+    for (int k = 0; k < inner && ok; ++k) {
+      p.push_back(path[k + 1] + off[rest % 9]);
+      rest /= 9;
+      ok = c.PointFree(p.back());
+    }
+    p.push_back(path.back());
+    if (!ok) continue;
+    double len = 0;
+    for (size_t k = 1; k < p.size() && ok; ++k) {
+      ok = c.SegmentFree(p[k - 1], p[k]);
+      len += (p[k] - p[k - 1]).norm();
+    }
+    if (ok) best = std::min(best, len);
+  }
+  return best;
+}
+
+TEST(RefineDpTest, OneSweepMatchesBruteForce) {
+  std::mt19937 rng(7);
+  int compared = 0, improved = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    RectWorld w = RandomRectWorld(&rng, 100, 6, 30);
+    auto checker = MakeCollisionChecker(w);
+    const int inner = 2 + trial % 2;
+    Polyline path{RandomFreePoint(&rng, *checker)};
+    std::normal_distribution<double> step(0, 15);
+    for (int k = 0; k < inner + 1 && path.size() < static_cast<size_t>(inner + 2); ++k) {
+      // The next via point: a random free point that the last one sees.
+      for (int tries = 0; tries < 50; ++tries) {
+        Vec2 q = path.back() + Vec2(step(rng), step(rng));
+        if (checker->PointFree(q) && checker->SegmentFree(path.back(), q)) {
+          path.push_back(q);
+          break;
+        }
+      }
+    }
+    if (path.size() != static_cast<size_t>(inner + 2)) continue;
+    const double cell = std::uniform_real_distribution<double>(1, 8)(rng);
+    Polyline out;
+    PlanCounters counters;
+    ASSERT_EQ(RefineDp(path, *checker, Paper(cell, 1), {}, &out, &counters), PlanOutcome::kOk);
+    const double brute = BruteForceBest(path, *checker, cell);
+    EXPECT_DOUBLE_EQ(PathLength(out), brute) << "trial " << trial;
+    EXPECT_TRUE(checker->PathFree(out));
+    EXPECT_EQ(counters.dp_iterations, 1u);
+    EXPECT_GT(counters.collision_checks, 0u);
+    ++compared;
+    improved += brute < PathLength(path) - 1e-9;
+  }
+  EXPECT_GT(compared, 300);
+  EXPECT_GT(improved, 100);  // The instances are not trivial.
+}
+
+// Random worlds and wiggly lattice paths: both refiners keep the endpoints,
+// never lengthen, never collide.
+void CheckNeverWorse(bool plus) {
+  std::mt19937 rng(plus ? 11 : 12);
+  int paths = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    RectWorld w = RandomRectWorld(&rng, 1000, 12, 250);
+    auto checker = MakeCollisionChecker(w);
+    const Vec2 s = RandomFreePoint(&rng, *checker), g = RandomFreePoint(&rng, *checker);
+    const Polyline init = LatticePath(*checker, s, g, 24);
+    if (init.empty() || !checker->PathFree(init)) continue;
+    ++paths;
+    Polyline out;
+    PlanCounters counters;
+    const DpOptions opt = Paper(1000 / 130.0, plus ? 200 : 1000);
+    const PlanOutcome o = plus ? RefineDpPlus(init, *checker, opt, {}, &out, &counters)
+                               : RefineDp(init, *checker, opt, {}, &out, &counters);
+    ASSERT_EQ(o, PlanOutcome::kOk);
+    ASSERT_GE(out.size(), 2u);
+    EXPECT_EQ(out.front(), s);
+    EXPECT_EQ(out.back(), g);
+    EXPECT_TRUE(checker->PathFree(out)) << "trial " << trial;
+    EXPECT_LE(PathLength(out), PathLength(init) + 1e-9);
+    EXPECT_LT(PathLength(out), PathLength(init));  // Lattice paths are never taut.
+    for (size_t k = 1; k < out.size(); ++k) EXPECT_NE(out[k], out[k - 1]);
+  }
+  EXPECT_GT(paths, 30);
+}
+
+TEST(RefineDpTest, NeverLongerAlwaysFree) { CheckNeverWorse(false); }
+TEST(RefineDpPlusTest, NeverLongerAlwaysFree) { CheckNeverWorse(true); }
+
+TEST(RefineDpTest, ExpiredDeadlineStillGivesAPath) {
+  RectWorld w{"w", 10, 10, {Box{Vec2(4, 2), Vec2(6, 8)}}};
+  auto checker = MakeCollisionChecker(w);
+  const Polyline init{Vec2(0, 5), Vec2(2, 9), Vec2(5, 9), Vec2(8, 9), Vec2(10, 5)};
+  const StopCondition expired(absl::InfinitePast(), nullptr);
+  for (bool plus : {false, true}) {
+    Polyline out;
+    PlanCounters counters;
+    const PlanOutcome o = plus ? RefineDpPlus(init, *checker, Paper(0.1), expired, &out, &counters)
+                               : RefineDp(init, *checker, Paper(0.1), expired, &out, &counters);
+    EXPECT_EQ(o, PlanOutcome::kDeadlineExceeded);
+    ASSERT_GE(out.size(), 2u);
+    EXPECT_TRUE(checker->PathFree(out));
+    EXPECT_EQ(out.front(), init.front());
+    EXPECT_EQ(out.back(), init.back());
+  }
+  const StopCondition cancelled(absl::InfiniteFuture(), [] { return true; });
+  Polyline out;
+  EXPECT_EQ(RefineDp(init, *checker, Paper(0.1), cancelled, &out, nullptr),
+            PlanOutcome::kCancelled);
+  EXPECT_TRUE(checker->PathFree(out));
+}
+
+TEST(RefineDpTest, StopsWhenTheDeadlinePassesMidway) {
+  // A long, slow refinement (tiny cells) with a deadline that fires during it.
+  RectWorld w{"w", 1000, 1000, {Box{Vec2(400, 0), Vec2(600, 800)}}};
+  auto checker = MakeCollisionChecker(w);
+  const Polyline init = LatticePath(*checker, Vec2(10, 10), Vec2(990, 10), 40);
+  ASSERT_FALSE(init.empty());
+  int polls = 0;
+  const StopCondition stop(absl::InfiniteFuture(), [&] { return ++polls > 5; });
+  Polyline out;
+  PlanCounters counters;
+  EXPECT_EQ(RefineDp(init, *checker, Paper(0.01, 10000), stop, &out, &counters),
+            PlanOutcome::kCancelled);
+  EXPECT_TRUE(checker->PathFree(out));
+  EXPECT_LT(PathLength(out), PathLength(init));
+  EXPECT_LE(counters.dp_iterations, 5u);
+}
+
+TEST(RefineDpPlusTest, ReachesTheExactOptimumAroundABox) {
+  // s and g either side of a box; the initial path arcs far above it.
+  RectWorld w{"w", 10, 10, {Box{Vec2(4, 2), Vec2(6, 8)}}};
+  auto checker = MakeCollisionChecker(w);
+  const Polyline init{Vec2(0, 5),   Vec2(1, 9), Vec2(3, 9.5), Vec2(5, 9),
+                      Vec2(8, 9.7), Vec2(9, 7), Vec2(10, 5)};
+  ASSERT_TRUE(checker->PathFree(init));
+  Polyline out;
+  ASSERT_EQ(RefineDpPlus(init, *checker, Paper(10 / 130.0, 200), {}, &out, nullptr),
+            PlanOutcome::kOk);
+  const Polyline expected{Vec2(0, 5), Vec2(4, 8), Vec2(6, 8), Vec2(10, 5)};
+  EXPECT_EQ(out, expected);
+  // The paper's DP gets close but, on its 0.077 lattice, not exact.
+  Polyline dp;
+  ASSERT_EQ(RefineDp(init, *checker, Paper(10 / 130.0), {}, &dp, nullptr), PlanOutcome::kOk);
+  EXPECT_TRUE(checker->PathFree(dp));
+  EXPECT_LT(PathLength(dp), PathLength(init));
+  EXPECT_GE(PathLength(dp), 12.0 - 1e-12);
+}
+
+OccupancyGrid MakeGrid(const std::vector<std::string>& rows) {
+  // rows[0] is j = 0.
+  OccupancyGrid g;
+  g.height = static_cast<int>(rows.size());
+  g.width = static_cast<int>(rows[0].size());
+  g.blocked.resize(static_cast<size_t>(g.width) * g.height);
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) g.blocked[j * g.width + i] = rows[j][i] == '#';
+  return g;
+}
+
+TEST(RefineDpPlusTest, GridWrapsBlockedCellCorners) {
+  auto g = MakeGrid({
+      "..........",
+      "..........",
+      "....##....",
+      "....##....",
+      "....##....",
+      "..........",
+      "..........",
+  });
+  auto checker = MakeCollisionChecker(g);
+  // Below the block, through cell centres.
+  const Polyline init{Vec2(0.5, 3.5), Vec2(1.5, 1.5), Vec2(3.5, 0.5),
+                      Vec2(6.5, 0.5), Vec2(8.5, 1.5), Vec2(9.5, 3.5)};
+  ASSERT_TRUE(checker->PathFree(init));
+  Polyline out;
+  ASSERT_EQ(RefineDpPlus(init, *checker, Paper(1, 200), {}, &out, nullptr), PlanOutcome::kOk);
+  const Polyline expected{Vec2(0.5, 3.5), Vec2(4, 2), Vec2(6, 2), Vec2(9.5, 3.5)};
+  EXPECT_EQ(out, expected);
+}
+
+TEST(RefineDpPlusTest, GridNeverSqueezesThroughADiagonalPinch) {
+  // Two blocks touching only at the vertex (5, 3): a path from the lower left
+  // to the upper right must go around, not through the pinch.
+  auto g = MakeGrid({
+      "..........",
+      "..........",
+      "...##.....",
+      ".....##...",
+      "..........",
+      "..........",
+  });
+  auto checker = MakeCollisionChecker(g);
+  const Polyline init{Vec2(0.5, 0.5), Vec2(2.5, 1.5), Vec2(7.5, 1.5), Vec2(8.5, 3.5),
+                      Vec2(9.5, 5.5)};
+  ASSERT_TRUE(checker->PathFree(init));
+  Polyline out;
+  ASSERT_EQ(RefineDpPlus(init, *checker, Paper(1, 200), {}, &out, nullptr), PlanOutcome::kOk);
+  EXPECT_TRUE(checker->PathFree(out));
+  EXPECT_LT(PathLength(out), PathLength(init));
+}
+
+TEST(HullChainTest, WrapsTheBSide) {
+  std::vector<Vec2> pts{Vec2(4, 1), Vec2(6, 1), Vec2(5, 0.5), Vec2(5, 0.9)};
+  std::vector<Vec2> chain;
+  ASSERT_TRUE(internal::HullChain(Vec2(0, 0), Vec2(10, 0), 1.0, &pts, &chain));
+  EXPECT_EQ(chain, (std::vector<Vec2>{Vec2(4, 1), Vec2(6, 1)}));
+  std::vector<Vec2> below{Vec2(4, -1), Vec2(6, -1), Vec2(5, -0.5)};
+  chain.clear();
+  ASSERT_TRUE(internal::HullChain(Vec2(0, 0), Vec2(10, 0), -1.0, &below, &chain));
+  EXPECT_EQ(chain, (std::vector<Vec2>{Vec2(4, -1), Vec2(6, -1)}));
+  // An obtuse triangle: the chain may run backwards along a->c.
+  std::vector<Vec2> back{Vec2(-2, 3), Vec2(1, 4)};
+  chain.clear();
+  ASSERT_TRUE(internal::HullChain(Vec2(0, 0), Vec2(10, 0), 1.0, &back, &chain));
+  EXPECT_EQ(chain, (std::vector<Vec2>{Vec2(-2, 3), Vec2(1, 4)}));
+}
+
+}  // namespace
+}  // namespace dpnav
