@@ -3,8 +3,11 @@
 #include "core/render.h"
 
 #include <expat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
@@ -17,6 +20,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "core/internal/render_cells.h"
+#include "core/internal/render_png.h"
 #include "core/prepared_map.h"
 #include "gtest/gtest.h"
 
@@ -435,6 +439,57 @@ TEST(RenderSvgTest, BadInputIsRefused) {
   Map invalid_map = invalid;
   input.map = &invalid_map;
   EXPECT_EQ(RenderSvg(input, {}).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+uint32_t BigEndian32(const std::string& s, size_t at) {
+  return (uint32_t{static_cast<uint8_t>(s[at])} << 24) |
+         (uint32_t{static_cast<uint8_t>(s[at + 1])} << 16) |
+         (uint32_t{static_cast<uint8_t>(s[at + 2])} << 8) |
+         uint32_t{static_cast<uint8_t>(s[at + 3])};
+}
+
+TEST(SvgToPngTest, ConvertsAtTheSvgsSize) {
+  Map map = SmallWorld();
+  RenderInput input;
+  input.map = &map;
+  input.paths = {{"p", {Vec2(5, 5), Vec2(95, 45)}, "", false}};
+  RenderOptions options;
+  options.size_px = 300;
+  absl::StatusOr<std::string> svg = RenderSvg(input, options);
+  ASSERT_TRUE(svg.ok());
+  Document doc = ParseXml(*svg);
+  ASSERT_TRUE(doc.ok);
+  const int width = std::stoi(doc.elements[0].attrs.at("width"));
+  const int height = std::stoi(doc.elements[0].attrs.at("height"));
+
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("dpnav_render_test_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string svg_path = (dir / "a b.svg").string();  // A space: no shell involved.
+  const std::string png_path = (dir / "a b.png").string();
+  std::ofstream(svg_path) << *svg;
+  absl::Status status = internal::ConvertSvgFileToPng(svg_path, png_path);
+  if (absl::IsFailedPrecondition(status)) {
+    std::filesystem::remove_all(dir);
+    GTEST_SKIP() << status;
+  }
+  ASSERT_TRUE(status.ok()) << status;
+  const std::string png = ReadAll(png_path);
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  EXPECT_EQ(BigEndian32(png, 16), static_cast<uint32_t>(width));
+  EXPECT_EQ(BigEndian32(png, 20), static_cast<uint32_t>(height));
+
+  // A missing input is an error, not a crash.
+  EXPECT_EQ(internal::ConvertSvgFileToPng((dir / "missing.svg").string(), png_path).code(),
+            absl::StatusCode::kInternal);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
