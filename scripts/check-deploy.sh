@@ -14,7 +14,7 @@
 # (apt-get update). Uses `kubectl kustomize` too when kubectl is installed.
 # Usage: bash scripts/check-deploy.sh      Exit status 0 = all checks passed.
 set -uo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/.." || exit 2
 
 FAILURES=0
 fail() { echo "check-deploy: FAIL: $*" >&2; FAILURES=$((FAILURES + 1)); }
@@ -260,9 +260,11 @@ else
   fail "$msg"
 fi
 if command -v promtool >/dev/null 2>&1; then
-  promtool check config docker/prometheus.yml >/dev/null 2>&1 \
-    && ok "promtool check config docker/prometheus.yml" \
-    || fail "promtool check config docker/prometheus.yml"
+  if out=$(promtool check config docker/prometheus.yml 2>&1); then
+    ok "promtool check config docker/prometheus.yml"
+  else
+    fail "promtool check config docker/prometheus.yml: $out"
+  fi
 fi
 
 if [ "$FAILURES" -ne 0 ]; then
