@@ -1,0 +1,34 @@
+#include "client/cli/cli_util.h"
+
+#include <algorithm>
+
+#include "absl/strings/str_cat.h"
+
+namespace dpnav::cli {
+
+int PrintError(absl::string_view command, absl::string_view message, int exit_code) {
+  std::string line = absl::StrCat("dpnav ", command, ": error: ", message);
+  std::replace_if(
+      line.begin(), line.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  std::fprintf(stderr, "%s\n", line.c_str());
+  std::fflush(stderr);
+  return exit_code;
+}
+
+int PrintError(absl::string_view command, const absl::Status& status, int exit_code) {
+  return PrintError(command,
+                    absl::StrCat(absl::StatusCodeToString(status.code()), ": ", status.message()),
+                    exit_code);
+}
+
+std::string JsonText(const nlohmann::ordered_json& j) {
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
+void WriteJsonLine(std::FILE* out, const nlohmann::ordered_json& j) {
+  std::string s = JsonText(j);
+  s.push_back('\n');
+  std::fwrite(s.data(), 1, s.size(), out);
+}
+
+}  // namespace dpnav::cli

@@ -1,0 +1,168 @@
+// dpnav plan-batch: plans every query of a scenario file on one map file.
+// The output is a contract other tools rely on (README "Batch CLI"):
+//   stdout: one JSON object per scenario line, in order;
+//   stderr: one JSON line about the prepared map (and one-line errors).
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "client/cli/args.h"
+#include "client/cli/cli_util.h"
+#include "client/cli/commands.h"
+#include "core/map_io.h"
+#include "core/planner.h"
+#include "core/prepared_map.h"
+#include "core/scenario.h"
+
+namespace dpnav::cli {
+namespace {
+
+constexpr absl::string_view kName = "plan-batch";
+
+const std::vector<FlagSpec>& Specs() {
+  static const auto* specs = new std::vector<FlagSpec>{
+      {"map", "FILE", "the map: .json (rectangle world), .map (MovingAI), .yaml (ROS)"},
+      {"scen", "FILE", "the queries: a MovingAI .scen file"},
+      {"planner", "P", "dp_plus (default), dp, skeleton or visibility"},
+      {"robot-radius", "R", "robot radius in world units (default 0)"},
+      {"window", "W", "DP window, odd, 1..15 (default 3)"},
+      {"cell", "C", "DP cell size in world units (default: the planner's)"},
+      {"limit", "N", "plan only the first N queries"},
+      {"unknown-is-free", "", "ROS maps: unknown cells count as free (default: blocked)"},
+  };
+  return *specs;
+}
+
+void PrintUsage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: dpnav plan-batch --map FILE --scen FILE [--planner P] "
+               "[--robot-radius R] [--window W] [--cell C] [--limit N] [--unknown-is-free]\n%s"
+               "stdout: one JSON object per query; stderr: one JSON line about the map.\n"
+               "exit: 0 when it ran (even if queries failed), 1 bad input, 2 bad flags.\n",
+               FlagHelp(Specs()).c_str());
+}
+
+nlohmann::ordered_json PathJson(const Polyline& path) {
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+  for (const Vec2& p : path) arr.push_back({p.x(), p.y()});
+  return arr;
+}
+
+}  // namespace
+
+int RunPlanBatch(int argc, char** argv) {
+  auto flags = ParsedFlags::Parse(argc, argv, 1, Specs());
+  if (!flags.ok()) {
+    return PrintError(kName, absl::StrCat(flags.status().message(), " (see --help)"), kExitUsage);
+  }
+  if (flags->help_requested()) {
+    PrintUsage(stdout);
+    return kExitOk;
+  }
+  // Flags first: a usage error should not wait for a big map to load.
+  auto map_path = flags->GetRequired("map");
+  if (!map_path.ok()) return PrintError(kName, map_path.status().message(), kExitUsage);
+  auto scen_path = flags->GetRequired("scen");
+  if (!scen_path.ok()) return PrintError(kName, scen_path.status().message(), kExitUsage);
+  auto planner = ParsePlannerKind(flags->Get("planner").value_or("dp_plus"));
+  if (!planner.ok()) return PrintError(kName, planner.status().message(), kExitUsage);
+  auto radius = flags->GetDouble("robot-radius", 0);
+  if (!radius.ok()) return PrintError(kName, radius.status().message(), kExitUsage);
+  if (*radius < 0) return PrintError(kName, "--robot-radius must be >= 0", kExitUsage);
+  auto window = flags->GetInt("window", 0);
+  if (!window.ok()) return PrintError(kName, window.status().message(), kExitUsage);
+  if (flags->Has("window") && (*window < 1 || *window > kMaxWindow || *window % 2 == 0)) {
+    return PrintError(kName,
+                      absl::StrCat("--window must be an odd integer in 1..", kMaxWindow, " (got ",
+                                   *flags->Get("window"), ")"),
+                      kExitUsage);
+  }
+  auto cell = flags->GetDouble("cell", 0);
+  if (!cell.ok()) return PrintError(kName, cell.status().message(), kExitUsage);
+  if (flags->Has("cell") && *cell <= 0) {
+    return PrintError(kName, "--cell must be > 0", kExitUsage);
+  }
+  auto limit = flags->GetInt("limit", -1);
+  if (!limit.ok()) return PrintError(kName, limit.status().message(), kExitUsage);
+  if (flags->Has("limit") && *limit < 1) {
+    return PrintError(kName, "--limit must be >= 1", kExitUsage);
+  }
+
+  MapReadOptions read_opts;
+  read_opts.unknown_is_free = flags->Has("unknown-is-free");
+  auto format = MapFormatFromPath(*map_path);
+  if (!format.ok()) return PrintError(kName, format.status(), kExitError);
+  auto map = ReadMapFile(*map_path, read_opts);
+  if (!map.ok()) return PrintError(kName, map.status(), kExitError);
+  auto queries = ReadScenarioFile(*scen_path);
+  if (!queries.ok()) return PrintError(kName, queries.status(), kExitError);
+
+  PrepareOptions prep_opts;
+  prep_opts.robot_radius = *radius;
+  auto prepared = PreparedMap::Create(*map, prep_opts);
+  if (!prepared.ok()) {
+    return PrintError(kName,
+                      absl::StrCat("preparing '", *map_path,
+                                   "': ", absl::StatusCodeToString(prepared.status().code()), ": ",
+                                   prepared.status().message()),
+                      kExitError);
+  }
+  const PreparedMap& pm = **prepared;
+
+  DpOptions dp;
+  dp.window = static_cast<int>(*window);
+  dp.cell_size = *cell;
+  if (*planner == PlannerKind::kDp || *planner == PlannerKind::kDpPlus) {
+    auto resolved = ResolveDpOptions(pm, *planner, dp);
+    if (!resolved.ok()) return PrintError(kName, resolved.status(), kExitUsage);
+  }
+
+  const PrepareStats& st = pm.stats();
+  nlohmann::ordered_json info;
+  info["map"] = MapName(*map);
+  info["prepare_ms"] = st.prepare_ms;
+  info["raster"] = {st.raster_width, st.raster_height};
+  info["skeleton_vertices"] = st.skeleton_vertices;
+  info["skeleton_arcs"] = st.skeleton_arcs;
+  if (*planner == PlannerKind::kVisibility) {
+    // Built here, not inside the first query, so time_us is the query alone.
+    const absl::Time t0 = absl::Now();
+    (void)pm.visibility();
+    info["visibility_ms"] = absl::ToDoubleMilliseconds(absl::Now() - t0);
+  }
+  WriteJsonLine(stderr, info);
+  std::fflush(stderr);
+
+  size_t n = queries->size();
+  if (*limit > 0 && static_cast<size_t>(*limit) < n) n = static_cast<size_t>(*limit);
+  for (size_t k = 0; k < n; ++k) {
+    const auto [start, goal] = QueryPoints(*format, (*queries)[k]);
+    PlanRequest req;
+    req.start = start;
+    req.goal = goal;
+    req.planner = *planner;
+    req.dp = dp;
+    const PlanResult r = Plan(pm, req);
+    nlohmann::ordered_json line;
+    line["id"] = k;
+    line["status"] = std::string(PlanOutcomeName(r.outcome));
+    if (r.ok()) {
+      line["length"] = r.length;
+      line["path"] = PathJson(r.path);
+      line["time_us"] = r.total_us;
+      line["initial_length"] = r.initial_length;
+    } else {
+      line["message"] = r.message;
+      line["time_us"] = r.total_us;
+    }
+    WriteJsonLine(stdout, line);
+  }
+  std::fflush(stdout);
+  if (std::ferror(stdout)) return PrintError(kName, "error writing stdout", kExitError);
+  return kExitOk;
+}
+
+}  // namespace dpnav::cli
