@@ -11,7 +11,9 @@ PACKAGES=(
   libabsl-dev libspdlog-dev libfmt-dev libeigen3-dev libyaml-cpp-dev
   libcivetweb-dev nlohmann-json3-dev libxxhash-dev libssl-dev
   # Tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev openssl
+  libgtest-dev libgmock-dev libbenchmark-dev openssl libexpat1-dev
+  # Pictures (SVG to PNG)
+  librsvg2-bin
   python3 python3-grpcio python3-grpc-tools python3-yaml
   # Deployment checks (no Docker engine needed)
   docker-compose
