@@ -27,6 +27,10 @@ int RunPlanBatch(int argc, char** argv);
 // dpnav paper-tables --worlds DIR [--window W] [--cell C]
 int RunPaperTables(int argc, char** argv);
 
+// dpnav render --map FILE [--scen FILE --id K | --from X,Y --to X,Y] --out FILE.svg ...
+// (client/cli/render_command.h)
+int RunRender(int argc, char** argv);
+
 #if defined(DPNAV_CLI_WITH_SERVER) && DPNAV_CLI_WITH_SERVER
 int RunServerCommand(int argc, char** argv);
 #endif

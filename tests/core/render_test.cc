@@ -19,9 +19,14 @@
 
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "core/collision.h"
+#include "core/dp_refiner.h"
 #include "core/internal/render_cells.h"
+#include "core/internal/render_plan.h"
 #include "core/internal/render_png.h"
+#include "core/internal/render_thinning.h"
 #include "core/prepared_map.h"
+#include "core/thinning.h"
 #include "gtest/gtest.h"
 
 namespace dpnav {
@@ -490,6 +495,109 @@ TEST(SvgToPngTest, ConvertsAtTheSvgsSize) {
   EXPECT_EQ(internal::ConvertSvgFileToPng((dir / "missing.svg").string(), png_path).code(),
             absl::StatusCode::kInternal);
   std::filesystem::remove_all(dir);
+}
+
+size_t Count(const std::vector<uint8_t>& v) { return std::count(v.begin(), v.end(), 1); }
+
+TEST(ThinningAfterTest, StepsShrinkMonotonicallyToTheFullThinning) {
+  // A free field with two obstacles, 60 x 40 cells.
+  Raster free;
+  free.width = 60;
+  free.height = 40;
+  free.free.assign(60 * 40, 1);
+  for (int j = 10; j < 30; ++j) {
+    for (int i = 15; i < 25; ++i) free.free[j * 60 + i] = 0;
+    for (int i = 38; i < 45; ++i) free.free[j * 60 + i] = 0;
+  }
+  auto zero = internal::ThinningAfter(free, 0);
+  ASSERT_TRUE(zero.ok());
+  EXPECT_EQ(zero->image.free, free.free);
+  EXPECT_EQ(zero->iterations, 0);
+
+  std::vector<uint8_t> reference = free.free;
+  ThinningStats stats;
+  ASSERT_TRUE(ThinZhangSuen(&reference, free.width, free.height, &stats));
+  for (uint8_t& v : reference) v = v != 0;
+  ASSERT_GT(stats.iterations, 3);
+
+  std::vector<uint8_t> previous = free.free;
+  for (int n = 1; n <= stats.iterations + 2; ++n) {
+    auto snap = internal::ThinningAfter(free, n);
+    ASSERT_TRUE(snap.ok()) << snap.status();
+    // Thinning only deletes: each step is a subset of the one before.
+    for (size_t k = 0; k < previous.size(); ++k) {
+      ASSERT_LE(snap->image.free[k], previous[k]) << "n=" << n << " k=" << k;
+    }
+    if (n < stats.iterations) {
+      EXPECT_FALSE(snap->finished);
+      EXPECT_EQ(snap->iterations, n);
+      EXPECT_LT(Count(snap->image.free), Count(previous)) << n;
+      EXPECT_GT(Count(snap->image.free), Count(reference)) << n;
+    }
+    if (n > stats.iterations) {
+      EXPECT_TRUE(snap->finished);
+      EXPECT_EQ(snap->image.free, reference);
+    }
+    previous = snap->image.free;
+  }
+  auto final_image = internal::ThinningAfter(free, -1);
+  ASSERT_TRUE(final_image.ok());
+  EXPECT_TRUE(final_image->finished);
+  EXPECT_EQ(final_image->iterations, stats.iterations);
+  EXPECT_EQ(final_image->image.free, reference);
+
+  // The caller's stop still stops it.
+  StopCondition cancelled(absl::InfiniteFuture(), [] { return true; });
+  EXPECT_EQ(internal::ThinningAfter(free, 5, cancelled).status().code(),
+            absl::StatusCode::kCancelled);
+  Raster bad = free;
+  bad.free.pop_back();
+  EXPECT_EQ(internal::ThinningAfter(bad, 5).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(DpIterationsTest, EachStepIsRefineDpWithThatManyIterations) {
+  RectWorld w;
+  w.name = "dp";
+  w.width = 100;
+  w.height = 100;
+  w.obstacles = {Box{Vec2(40, 20), Vec2(60, 80)}};
+  RectCollisionChecker checker(w);
+  // A detour well away from the obstacle, as a skeleton path would be.
+  const Polyline initial = {Vec2(10, 50), Vec2(20, 90), Vec2(50, 95), Vec2(80, 90), Vec2(90, 50)};
+  ASSERT_TRUE(checker.PathFree(initial));
+  DpOptions dp;
+  dp.window = 3;
+  dp.cell_size = 1;
+  dp.max_iterations = 1000;
+  dp.tolerance = 1e-9;
+  Polyline full;
+  PlanCounters counters;
+  ASSERT_EQ(RefineDp(initial, checker, dp, {}, &full, &counters), PlanOutcome::kOk);
+  ASSERT_LT(PathLength(full), PathLength(initial));
+
+  auto its = internal::DpIterations(initial, checker, dp, 1000);
+  ASSERT_TRUE(its.ok()) << its.status();
+  ASSERT_GE(its->size(), 2u);
+  EXPECT_EQ(its->back(), full);
+  double last = PathLength(initial);
+  for (size_t k = 0; k < its->size(); ++k) {
+    const double len = PathLength((*its)[k]);
+    EXPECT_LT(len, last) << k;
+    last = len;
+    EXPECT_TRUE(checker.PathFree((*its)[k])) << k;
+    DpOptions limited = dp;
+    limited.max_iterations = static_cast<int>(k + 1);
+    Polyline expected;
+    ASSERT_EQ(RefineDp(initial, checker, limited, {}, &expected, nullptr), PlanOutcome::kOk);
+    EXPECT_EQ((*its)[k], expected) << k;
+  }
+  auto few = internal::DpIterations(initial, checker, dp, 3);
+  ASSERT_TRUE(few.ok());
+  EXPECT_LE(few->size(), 3u);
+  ASSERT_FALSE(few->empty());
+  EXPECT_EQ(few->back(), full);
+  EXPECT_EQ(internal::DpIterations(initial, checker, dp, 0).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace
