@@ -77,7 +77,8 @@ RUN ldconfig \
       fi; \
     done
 
-# dpnav-server reads every flag from DPNAV_<FLAG> as well (see server/README).
+# dpnav-server reads every flag from DPNAV_<FLAG> as well (`dpnav-server --help`
+# lists the flags; the command line wins over the environment).
 # DPNAV_WORKERS defaults to the machine's cores, which a container limit does
 # not change: set it to the CPU limit (docker-compose.yml and k8s/ do).
 ENV DPNAV_LISTEN=0.0.0.0 \

@@ -28,6 +28,8 @@ services:
       DPNAV_MAP_STORE: /var/lib/dpnav/maps
       # One planning thread per replica by default: the replicas share the host's cores.
       DPNAV_WORKERS: ${DPNAV_WORKERS:-1}
+      # Drain time on SIGTERM; below stop_grace_period, after which Docker kills.
+      DPNAV_SHUTDOWN_GRACE: ${DPNAV_SHUTDOWN_GRACE:-10s}
     volumes:
       # One named volume mounted by every replica: the shared map store. A map
       # registered through any replica is found by all of them.

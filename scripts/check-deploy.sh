@@ -42,9 +42,9 @@ done
 
 # --- 1. Compose file ---------------------------------------------------------
 # Variables the file interpolates must not leak in from the caller's shell.
-unset DPNAV_IMAGE DPNAV_WORKERS DPNAV_PUBLISH_ADDR PROMETHEUS_IMAGE LOADTEST_TARGET \
-  LOADTEST_MAP LOADTEST_REQUESTS LOADTEST_SEED LOADTEST_CONCURRENCY LOADTEST_RATE \
-  LOADTEST_DURATION
+unset DPNAV_IMAGE DPNAV_WORKERS DPNAV_SHUTDOWN_GRACE DPNAV_PUBLISH_ADDR PROMETHEUS_IMAGE \
+  LOADTEST_TARGET LOADTEST_MAP LOADTEST_REQUESTS LOADTEST_SEED LOADTEST_CONCURRENCY \
+  LOADTEST_RATE LOADTEST_DURATION
 if out=$(docker-compose -f "$COMPOSE" config -q 2>&1); then
   ok "docker-compose config accepts $COMPOSE"
 else

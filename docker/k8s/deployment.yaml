@@ -29,8 +29,8 @@ spec:
         prometheus.io/port: "9090"
         prometheus.io/path: /metrics
     spec:
-      # Longer than the server's drain (--shutdown-grace), so SIGKILL never
-      # cuts a drain short.
+      # Longer than the server's lame duck + drain (DPNAV_LAME_DUCK +
+      # DPNAV_SHUTDOWN_GRACE below), so SIGKILL never cuts a drain short.
       terminationGracePeriodSeconds: 30
       automountServiceAccountToken: false
       securityContext:
@@ -65,6 +65,14 @@ spec:
               value: "9090"
             - name: DPNAV_MAP_STORE
               value: /var/lib/dpnav/maps
+            # On SIGTERM: report NOT_SERVING for 5 s (the pod leaves the
+            # Service's endpoints, clients' retries move to other replicas),
+            # then drain in-flight calls for up to 15 s; 5 + 15 < the pod's
+            # terminationGracePeriodSeconds (30).
+            - name: DPNAV_LAME_DUCK
+              value: 5s
+            - name: DPNAV_SHUTDOWN_GRACE
+              value: 15s
             # Planning threads = the CPU limit (rounded up); the default (the
             # node's cores) would oversubscribe a limited container.
             - name: DPNAV_WORKERS
