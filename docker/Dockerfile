@@ -55,7 +55,6 @@ RUN apt-get update \
       libyaml-cpp0.7 \
       libcivetweb1 \
       libssl3 \
-      libxxhash0 \
  && rm -rf /var/lib/apt/lists/*
 
 # A fixed numeric non-root user, so Kubernetes' runAsNonRoot can verify it and
