@@ -21,23 +21,36 @@ namespace dpnav {
 
 class VisibilityGraph {
  public:
+  // An empty graph: answers a direct line of sight, NO_PATH otherwise.
+  VisibilityGraph() = default;
+
+  // Nodes: rectangle corners that are free points with a tangent quadrant;
+  // grid vertices with exactly one of their four cells blocked. Edges: pairs
+  // of mutually visible nodes that are tangent at both ends. RESOURCE_EXHAUSTED
+  // beyond kMaxNodes / kMaxEdges; DEADLINE_EXCEEDED / CANCELLED from `stop`.
+  static constexpr size_t kMaxNodes = 40000;
+  static constexpr size_t kMaxEdges = size_t{1} << 25;  // Directed.
   static absl::StatusOr<VisibilityGraph> Build(const Map& map, const CollisionChecker& checker,
                                                const StopCondition& stop = {});
 
+  // The exact shortest path (start, corners..., goal) between two free
+  // points, or NO_PATH; DEADLINE_EXCEEDED / CANCELLED when `stop` fires
+  // (polled every few hundred steps). Per-query scratch is thread_local.
   PlanOutcome ShortestPath(const Vec2& start, const Vec2& goal, const CollisionChecker& checker,
-                           const StopCondition& stop, Polyline* path,
-                           PlanCounters* counters) const;
+                           const StopCondition& stop, Polyline* path, PlanCounters* counters) const;
 
   size_t num_nodes() const { return nodes_.size(); }
-  size_t num_edges() const;
+  size_t num_edges() const;  // Undirected.
   const std::vector<Vec2>& nodes() const { return nodes_; }
   size_t BytesHeld() const;
 
  private:
   std::vector<Vec2> nodes_;
-  std::vector<uint32_t> edge_start_;  // CSR offsets, nodes_.size() + 1.
-  std::vector<uint32_t> edge_to_;
-  std::vector<float> edge_len_;
+  // Per node, its tangent quadrants (see core/internal/visibility_tangent.h).
+  std::vector<uint8_t> quadrants_;
+  std::vector<uint32_t> edge_start_;  // CSR offsets, nodes_.size() + 1 (or empty).
+  std::vector<uint32_t> edge_to_;     // Both directions of every edge.
+  std::vector<double> edge_len_;      // Double: ties must not hide the optimum.
 };
 
 }  // namespace dpnav

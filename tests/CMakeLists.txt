@@ -18,7 +18,7 @@ function(dpnav_add_tests dir)
 endfunction()
 
 set(DPNAV_TEST_LIBS dpnav_core dpnav_testing)
-add_library(dpnav_testing STATIC testing/test_support.cc)
+add_library(dpnav_testing STATIC testing/test_support.cc testing/brute_force.cc)
 target_include_directories(dpnav_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dpnav_testing PRIVATE ${DPNAV_WARNINGS})
 target_compile_definitions(dpnav_testing PRIVATE DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
