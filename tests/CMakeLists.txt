@@ -24,6 +24,9 @@ target_compile_options(dpnav_testing PRIVATE ${DPNAV_WARNINGS})
 target_compile_definitions(dpnav_testing PRIVATE DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(dpnav_testing PUBLIC dpnav_core GTest::gtest)
 dpnav_add_tests(core)
+# End-to-end tests of the dpnav binary (they run it, so it must be built first).
+dpnav_add_tests(cli)
+add_dependencies(cli_test dpnav)
 # render_test parses the SVG it renders with expat (Debian: libexpat1-dev).
 if(TARGET render_test)
   find_package(EXPAT REQUIRED)

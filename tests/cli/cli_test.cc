@@ -1,0 +1,376 @@
+// End-to-end tests of the `dpnav` binary: runs it on the small files in
+// tests/data/cli/ and on malformed inputs, and checks the JSON-lines contract
+// (README "Batch CLI"), statuses and exit codes.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "testing/test_support.h"
+
+namespace dpnav {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using json = nlohmann::json;
+
+const std::string kBinary = std::string(DPNAV_BINARY_DIR) + "/client/cli/dpnav";
+const std::string kData = std::string(DPNAV_SOURCE_DIR) + "/tests/data/cli";
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+class Dir {
+ public:
+  Dir() {
+    static int counter = 0;
+    path_ = fs::temp_directory_path() / absl::StrCat("dpnav_cli_test_", ::getpid(), "_", counter++);
+    fs::create_directories(path_);
+  }
+  ~Dir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string Write(const std::string& name, const std::string& content) const {
+    std::ofstream(path_ / name, std::ios::binary) << content;
+    return (path_ / name).string();
+  }
+  std::string Copy(const std::string& from_data) const {
+    fs::copy_file(fs::path(kData) / from_data, path_ / from_data);
+    return (path_ / from_data).string();
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+  std::vector<json> out_lines;  // stdout parsed line by line.
+};
+
+CliRun RunDpnav(const std::vector<std::string>& args, bool json_lines = false) {
+  Dir tmp;
+  const fs::path out = tmp.path() / "stdout", err = tmp.path() / "stderr";
+  std::vector<std::string> quoted = {Quote(kBinary)};
+  for (const auto& a : args) quoted.push_back(Quote(a));
+  const std::string cmd = absl::StrCat(absl::StrJoin(quoted, " "), " > ", Quote(out.string()),
+                                       " 2> ", Quote(err.string()), " < /dev/null");
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = Slurp(out);
+  r.err = Slurp(err);
+  if (!json_lines) return r;
+  for (absl::string_view line : absl::StrSplit(r.out, '\n', absl::SkipEmpty())) {
+    r.out_lines.push_back(json::parse(line));  // Throws (fails the test) when malformed.
+  }
+  return r;
+}
+
+std::vector<std::string> Lines(const std::string& s) {
+  return absl::StrSplit(s, '\n', absl::SkipEmpty());
+}
+
+// Plans `scen` on `map` and checks the contract's structure.
+CliRun PlanBatch(const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"plan-batch"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return RunDpnav(args, /*json_lines=*/true);
+}
+
+void ExpectOkLine(const json& line, int id, double expected_length, const json& start,
+                  const json& goal) {
+  ASSERT_EQ(line.at("status"), "OK") << line.dump();
+  EXPECT_EQ(line.at("id"), id);
+  // The contract's keys, in order.
+  std::vector<std::string> keys;
+  for (auto it = line.begin(); it != line.end(); ++it) keys.push_back(it.key());
+  EXPECT_THAT(keys, ::testing::UnorderedElementsAre("id", "status", "length", "path", "time_us",
+                                                    "initial_length"));
+  const json& path = line.at("path");
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_EQ(path.front(), start);
+  EXPECT_EQ(path.back(), goal);
+  double len = 0;
+  for (size_t k = 1; k < path.size(); ++k) {
+    len += std::hypot(path[k][0].get<double>() - path[k - 1][0].get<double>(),
+                      path[k][1].get<double>() - path[k - 1][1].get<double>());
+  }
+  EXPECT_NEAR(line.at("length").get<double>(), len, 1e-9 * (1 + len));
+  EXPECT_NEAR(len, expected_length, 1e-6);
+  EXPECT_GE(line.at("time_us").get<double>(), 0);
+  EXPECT_GE(line.at("initial_length").get<double>(), len - 1e-9);
+}
+
+void ExpectMapInfo(const CliRun& r, const std::string& name) {
+  const std::vector<std::string> err = Lines(r.err);
+  ASSERT_EQ(err.size(), 1u) << r.err;
+  const json info = json::parse(err[0]);
+  EXPECT_EQ(info.at("map"), name);
+  EXPECT_GE(info.at("prepare_ms").get<double>(), 0);
+  ASSERT_EQ(info.at("raster").size(), 2u);
+  EXPECT_GT(info.at("raster")[0].get<int>(), 0);
+  EXPECT_GT(info.at("raster")[1].get<int>(), 0);
+  EXPECT_TRUE(info.at("skeleton_vertices").is_number_unsigned());
+  EXPECT_TRUE(info.at("skeleton_arcs").is_number_unsigned());
+}
+
+TEST(PlanBatch, RectWorldVisibility) {
+  const CliRun r = PlanBatch({"--map", kData + "/tiny_world.json", "--scen",
+                              kData + "/tiny_world.scen", "--planner", "visibility"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectMapInfo(r, "tiny_world");
+  ASSERT_EQ(r.out_lines.size(), 4u) << r.out;
+  ExpectOkLine(r.out_lines[0], 0, 2 * std::hypot(30, 10) + 20, json::array({10, 30}),
+               json::array({90, 30}));
+  ExpectOkLine(r.out_lines[1], 1, 80, json::array({10, 10}), json::array({90, 10}));
+  EXPECT_EQ(r.out_lines[2].at("id"), 2);
+  EXPECT_EQ(r.out_lines[2].at("status"), "START_OCCUPIED");
+  EXPECT_FALSE(r.out_lines[2].at("message").get<std::string>().empty());
+  EXPECT_FALSE(r.out_lines[2].contains("path"));
+  EXPECT_EQ(r.out_lines[3].at("status"), "GOAL_OUTSIDE_MAP");
+}
+
+TEST(PlanBatch, MovingAiUsesCellCentres) {
+  const CliRun r = PlanBatch(
+      {"--map", kData + "/tiny.map", "--scen", kData + "/tiny.scen", "--planner", "visibility"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectMapInfo(r, "tiny");
+  ASSERT_EQ(r.out_lines.size(), 4u) << r.out;
+  ExpectOkLine(r.out_lines[0], 0, std::hypot(1.5, 1.5) + 1 + std::hypot(0.5, 1.5),
+               json::array({1.5, 2.5}), json::array({4.5, 2.5}));
+  EXPECT_EQ(r.out_lines[1].at("status"), "NO_PATH");  // The goal cell is walled in.
+  EXPECT_EQ(r.out_lines[2].at("status"), "START_OCCUPIED");
+  ExpectOkLine(r.out_lines[3], 3, 7, json::array({0.5, 0.5}), json::array({7.5, 0.5}));
+}
+
+TEST(PlanBatch, RosMapWorldFrameAndUnknownCells) {
+  const std::vector<std::string> base = {"--map",     kData + "/tiny_ros.yaml",
+                                         "--scen",    kData + "/tiny_ros.scen",
+                                         "--planner", "visibility"};
+  const CliRun r = PlanBatch(base);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectMapInfo(r, "tiny_ros");
+  ASSERT_EQ(r.out_lines.size(), 2u) << r.out;
+  ExpectOkLine(r.out_lines[0], 0, 2 * std::hypot(0.25, 0.25) + 1, json::array({-0.75, 0.25}),
+               json::array({0.75, 0.25}));
+  EXPECT_EQ(r.out_lines[1].at("status"), "GOAL_OCCUPIED");  // Unknown is blocked.
+
+  std::vector<std::string> free_args = base;
+  free_args.push_back("--unknown-is-free");
+  const CliRun f = PlanBatch(free_args);
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  ASSERT_EQ(f.out_lines.size(), 2u) << f.out;
+  ExpectOkLine(f.out_lines[1], 1, std::hypot(2, 0.5), json::array({-0.75, -0.75}),
+               json::array({1.25, -0.25}));
+}
+
+TEST(PlanBatch, LimitAndRobotRadius) {
+  const CliRun r =
+      PlanBatch({"--map", kData + "/tiny_world.json", "--scen", kData + "/tiny_world.scen",
+                 "--planner", "visibility", "--limit", "1", "--robot-radius", "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.out_lines.size(), 1u) << r.out;
+  // The box grows to [35, 65] x [15, 45].
+  ExpectOkLine(r.out_lines[0], 0, 2 * std::hypot(25, 15) + 30, json::array({10, 30}),
+               json::array({90, 30}));
+}
+
+TEST(PlanBatch, EveryPlannerAnswersEveryQueryInOrder) {
+  for (const char* planner : {"dp_plus", "dp", "skeleton", "visibility"}) {
+    const CliRun r = PlanBatch({"--map", kData + "/tiny_world.json", "--scen",
+                                kData + "/tiny_world.scen", "--planner", planner});
+    ASSERT_EQ(r.exit_code, 0) << planner << ": " << r.err;
+    ASSERT_EQ(r.out_lines.size(), 4u) << planner;
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(r.out_lines[k].at("id"), k) << planner;
+    EXPECT_EQ(r.out_lines[2].at("status"), "START_OCCUPIED") << planner;
+    EXPECT_EQ(r.out_lines[3].at("status"), "GOAL_OUTSIDE_MAP") << planner;
+  }
+}
+
+// ---- Exit codes and one-line errors --------------------------------------------------
+
+void ExpectOneLineError(const CliRun& r, int code, const std::string& fragment) {
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const std::vector<std::string> err = Lines(r.err);
+  ASSERT_EQ(err.size(), 1u) << r.err;
+  EXPECT_THAT(err[0], HasSubstr("error")) << r.err;
+  EXPECT_THAT(err[0], HasSubstr(fragment)) << r.err;
+}
+
+TEST(PlanBatch, UsageErrors) {
+  const std::string map = kData + "/tiny_world.json", scen = kData + "/tiny_world.scen";
+  const struct {
+    std::vector<std::string> args;
+    const char* fragment;
+  } cases[] = {
+      {{"plan-batch"}, "--map"},
+      {{"plan-batch", "--map", map}, "--scen"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--planner", "astar"}, "astar"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--window", "0"}, "--window"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--window", "1000000"}, "--window"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--window", "4"}, "--window"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--window", "three"}, "--window"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--cell", "-1"}, "--cell"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--cell", "nan"}, "--cell"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--robot-radius", "-1"}, "--robot-radius"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--robot-radius", "inf"}, "--robot-radius"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--limit", "0"}, "--limit"},
+      {{"plan-batch", "--map", map, "--scen", scen, "--bogus", "1"}, "--bogus"},
+      {{"plan-batch", "--map", map, "--scen", scen, "stray"}, "stray"},
+      {{"plan-batch", "--map", map, "--map", map, "--scen", scen}, "twice"},
+      {{"plan-batch", "--map", map, "--scen"}, "--scen"},
+      {{"frobnicate"}, "frobnicate"},
+      {{"paper-tables"}, "--worlds"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(absl::StrJoin(c.args, " "));
+    ExpectOneLineError(RunDpnav(c.args), 2, c.fragment);
+  }
+  EXPECT_EQ(RunDpnav({}).exit_code, 2);
+  EXPECT_EQ(RunDpnav({"help"}).exit_code, 0);
+  EXPECT_EQ(RunDpnav({"plan-batch", "--help"}).exit_code, 0);
+}
+
+TEST(PlanBatch, MalformedInputsExitNonZeroWithOneLine) {
+  Dir d;
+  const std::string scen = kData + "/tiny_world.scen";
+  const std::string map = kData + "/tiny_world.json";
+  d.Write("sub.pgm", "P5\n6 4\n255\n\x01\x02");  // Truncated.
+  d.Write("bad_image.yaml", "image: sub.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n");
+  d.Write("escape.yaml", "image: ../tiny_ros.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n");
+  d.Write("noimage.yaml", "resolution: 0.5\norigin: [0, 0, 0]\n");
+  d.Write("nores.yaml", "image: sub.pgm\norigin: [0, 0, 0]\n");
+  d.Write("mode.yaml", "image: sub.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: magic\n");
+  const struct {
+    std::string map, scen;
+    const char* fragment;
+  } cases[] = {
+      {d.path().string() + "/absent.json", scen, "NOT_FOUND"},
+      {d.Write("w.txt", "x"), scen, "extension"},
+      {d.Write("nan.json", R"({"width": "NaN", "height": 10})"), scen, "width"},
+      {d.Write("neg.json", R"({"width": -1, "height": 10})"), scen, "width"},
+      {d.Write("trunc.json", R"({"width": 10, "height": )"), scen, "INVALID_ARGUMENT"},
+      {d.Write("huge.map", "type octile\nheight 1000000000\nwidth 1000000000\nmap\n"), scen,
+       "RESOURCE_EXHAUSTED"},
+      {d.Write("short.map", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n"), scen, "row"},
+      {d.Write("hdr.map", "type octile\nheight x\nwidth 3\nmap\n...\n"), scen, "height"},
+      {d.path().string() + "/bad_image.yaml", scen, "truncated"},
+      {d.path().string() + "/escape.yaml", scen, "escapes"},
+      {d.path().string() + "/noimage.yaml", scen, "image"},
+      {d.path().string() + "/nores.yaml", scen, "resolution"},
+      {d.path().string() + "/mode.yaml", scen, "mode"},
+      {map, d.Write("nan.scen", "version 1\n0 m 1 1 nan 0 1 1 1\n"), "line 2"},
+      {map, d.Write("short.scen", "0 m 1 1 0 0 1 1\n"), "line 1"},
+      {map, d.path().string() + "/absent.scen", "NOT_FOUND"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.map + " " + c.scen);
+    ExpectOneLineError(PlanBatch({"--map", c.map, "--scen", c.scen, "--planner", "visibility"}), 1,
+                       c.fragment);
+  }
+}
+
+TEST(PlanBatch, NanQueryPointIsAFailedQueryNotACrash) {
+  // A scenario line must have finite numbers, so NaN is a malformed file;
+  // out-of-range finite points are typed per-query failures instead.
+  Dir d;
+  const std::string scen = d.Write("far.scen", "0 m 1 1 1e300 0 10 10 0\n0 m 1 1 10 10 10 10 0\n");
+  const CliRun r =
+      PlanBatch({"--map", kData + "/tiny_world.json", "--scen", scen, "--planner", "visibility"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.out_lines.size(), 2u);
+  EXPECT_EQ(r.out_lines[0].at("status"), "START_OUTSIDE_MAP");
+  EXPECT_EQ(r.out_lines[1].at("status"), "OK");  // Start == goal.
+}
+
+// ---- paper-tables ------------------------------------------------------------------------
+
+TEST(PaperTables, SmallFolder) {
+  Dir d;
+  // Two worlds named as the paper's, each with its queries.
+  fs::copy_file(fs::path(kData) / "tiny_world.json", d.path() / "rect-001-t.json");
+  fs::copy_file(fs::path(kData) / "tiny_world.scen", d.path() / "rect-001-t.scen");
+  d.Write("rect-002-t.json",
+          R"({"name": "two", "width": 100, "height": 60, "obstacles": [
+              {"min_x": 20, "min_y": 0, "max_x": 30, "max_y": 40},
+              {"min_x": 60, "min_y": 20, "max_x": 70, "max_y": 60}]})");
+  d.Write("rect-002-t.scen", "0 two 100 60 5 5 95 55 0\n0 two 100 60 5 55 95 5 0\n");
+  d.Write("notes.json", "{}");  // Not a world by name: ignored.
+  const CliRun r = RunDpnav({"paper-tables", "--worlds", d.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Table 1"));
+  EXPECT_THAT(r.out, HasSubstr("Table 2"));
+  EXPECT_THAT(r.out, HasSubstr("| 1 |"));
+  EXPECT_THAT(r.out, HasSubstr("| 2 |"));
+  EXPECT_THAT(r.out, HasSubstr("average"));
+  // World 1's failing queries (start occupied, goal outside) are listed.
+  EXPECT_THAT(r.out, HasSubstr("START_OCCUPIED"));
+  // Row of world 1: V-graph mean over its two answered queries.
+  const double v1 = (2 * std::hypot(30, 10) + 20 + 80) / 2;
+  EXPECT_THAT(r.out, HasSubstr(absl::StrFormat("| %.1f |", v1)));
+}
+
+TEST(PaperTables, EmptyOrMissingFolder) {
+  Dir d;
+  ExpectOneLineError(RunDpnav({"paper-tables", "--worlds", d.path().string()}), 1, "rect-NNN");
+  ExpectOneLineError(RunDpnav({"paper-tables", "--worlds", d.path().string() + "/none"}), 1,
+                     "not a directory");
+}
+
+TEST(SharedData, PaperWorldFirstQueriesWithVisibility) {
+  DPNAV_REQUIRE_SHARED(shared);
+  const std::string base = shared + "/worlds/paper/rect-005-s2026";
+  const CliRun r =
+      PlanBatch({"--map", base + ".json", "--scen", base + ".scen", "--planner", "visibility"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectMapInfo(r, "rect-005-s2026");
+  ASSERT_EQ(r.out_lines.size(), 10u);
+  // The .scen's optimum is the exact visibility-graph length.
+  std::ifstream in(base + ".scen");
+  std::string line;
+  std::getline(in, line);  // version
+  for (int k = 0; k < 10 && std::getline(in, line); ++k) {
+    std::vector<std::string> f = absl::StrSplit(line, '\t');
+    ASSERT_EQ(f.size(), 9u);
+    ASSERT_EQ(r.out_lines[k].at("status"), "OK") << r.out_lines[k].dump();
+    EXPECT_NEAR(r.out_lines[k].at("length").get<double>(), std::stod(f[8]), 1e-3);
+  }
+}
+
+}  // namespace
+}  // namespace dpnav
