@@ -64,7 +64,9 @@ RUN groupadd --system --gid 10001 dpnav \
       --no-create-home --shell /usr/sbin/nologin dpnav \
  && install -d -o 10001 -g 10001 -m 0750 /var/lib/dpnav /var/lib/dpnav/maps
 
-COPY --from=build /stage/usr/local/ /usr/local/
+# Only the programs: the install also holds the client library, headers and
+# CMake package for developers, which a server image does not need.
+COPY --from=build /stage/usr/local/bin/ /usr/local/bin/
 COPY examples/maps/ /usr/share/dpnav/maps/
 
 # Fail the image build, not the first container start, when a library is missing.
