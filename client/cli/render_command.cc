@@ -249,6 +249,7 @@ int RunRender(int argc, char** argv) {
   nlohmann::ordered_json info;
   info["map"] = MapName(*map);
   info["out"] = *out_path;
+  info["units"] = options.units;
   info["skeleton_vertices"] = pm.skeleton().num_vertices();
   info["skeleton_arcs"] = pm.skeleton().num_arcs();
   if (snapshot) info["thinning_iterations"] = snapshot->iterations;
