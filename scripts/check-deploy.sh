@@ -5,8 +5,9 @@
 #   2. every apt package the Dockerfile installs (its runtime list and, as it
 #      runs scripts/install-deps.sh, that list) has an apt candidate;
 #   3. every file the Dockerfile COPYs exists and is let through by
-#      docker/Dockerfile.dockerignore, and every source folder the top-level
-#      CMakeLists.txt builds is copied;
+#      docker/Dockerfile.dockerignore, every source folder the top-level
+#      CMakeLists.txt builds is copied, and every program the image runs has
+#      an install(TARGETS ...) rule;
 #   4. docker/k8s/*.yaml parse, and the Deployment, headless Service and
 #      volume claim have the fields the deployment relies on;
 #   5. docker/prometheus.yml parses and scrapes the planner's metrics port.
@@ -17,7 +18,10 @@ set -uo pipefail
 cd "$(dirname "$0")/.." || exit 2
 
 FAILURES=0
-fail() { echo "check-deploy: FAIL: $*" >&2; FAILURES=$((FAILURES + 1)); }
+fail() {  # one FAIL line per line of the message
+  while IFS= read -r line; do echo "check-deploy: FAIL: $line" >&2; done <<<"$*"
+  FAILURES=$((FAILURES + 1))
+}
 ok() { echo "check-deploy: ok: $*"; }
 
 need() {  # need TOOL PACKAGE
@@ -173,6 +177,22 @@ for inc in re.findall(r"include\(\s*([^\s)]+\.cmake)", cm):
     top = inc.split("/")[0]
     if top not in copied and inc not in copied:
         errs.append(f"CMakeLists.txt includes '{inc}' but {df} does not copy it")
+# Every program the image runs from /usr/local/bin must have an install rule
+# in the folders it copies (the image build takes them from `cmake --install`).
+rules = ""
+for top in copied:
+    for root, _, files in os.walk(top) if os.path.isdir(top) else []:
+        for f in files:
+            if f == "CMakeLists.txt" or f.endswith(".cmake"):
+                rules += open(os.path.join(root, f)).read()
+if os.path.exists("CMakeLists.txt"):
+    rules += cm
+installed = set()
+for m in re.finditer(r"install\s*\(\s*TARGETS\s+([^)]*)\)", rules):
+    installed.update(m.group(1).split())
+for prog in sorted(set(re.findall(r"/usr/local/bin/([A-Za-z0-9_.-]+)", text))):
+    if prog not in installed:
+        errs.append(f"{df} runs /usr/local/bin/{prog}, but no CMake file has install(TARGETS {prog} ...)")
 print("\n".join(errs))
 sys.exit(1 if errs else 0)
 EOF
