@@ -1,0 +1,388 @@
+#include "server/map_registry.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "spdlog/spdlog.h"
+
+namespace dpnav::server {
+namespace {
+
+size_t PreparedBytes(const PreparedMap& p) {
+  size_t bytes = p.stats().bytes_held;
+  if (p.visibility_built()) bytes += p.visibility().BytesHeld();
+  return bytes;
+}
+
+// Waits for `done`, giving up when `stop` fires.
+absl::Status Await(const absl::Notification& done, const StopCondition& stop) {
+  while (!done.WaitForNotificationWithTimeout(absl::Milliseconds(5))) {
+    switch (stop.Check()) {
+      case StopReason::kCancelled:
+        return absl::CancelledError("cancelled while waiting for the map's preparation");
+      case StopReason::kDeadlineExceeded:
+        return absl::DeadlineExceededError(
+            "deadline exceeded while waiting for the map's preparation");
+      case StopReason::kNone:
+        break;
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status NotFound(absl::string_view id) {
+  return absl::NotFoundError(absl::StrCat("no map with id '", id, "'"));
+}
+
+}  // namespace
+
+MapRegistry::MapRegistry(Options options) : options_(options) {}
+
+uint64_t MapRegistry::RadiusKey(double radius) {
+  if (radius == 0) radius = 0;  // Fold -0.
+  uint64_t bits;
+  std::memcpy(&bits, &radius, sizeof bits);
+  return bits;
+}
+
+StopCondition MapRegistry::PrepareStop() const {
+  // A preparation serves every request waiting for it, so only shutdown
+  // stops it, not the deadline of the request that started it.
+  return StopCondition(absl::InfiniteFuture(), [this] { return stopping_.load(); });
+}
+
+std::shared_ptr<MapRegistry::Entry> MapRegistry::EntryFromStored(StoredMap stored) {
+  auto entry = std::make_shared<Entry>();
+  entry->id = std::move(stored.id);
+  entry->options = stored.options;
+  entry->map = std::move(stored.map);
+  entry->stats = stored.stats;
+  return entry;
+}
+
+std::shared_ptr<MapRegistry::Entry> MapRegistry::IndexLocked(std::shared_ptr<Entry> entry) {
+  auto [it, inserted] = index_.try_emplace(entry->id, entry);
+  return it->second;
+}
+
+MapRegistry::LoadReport MapRegistry::LoadStore() {
+  LoadReport report;
+  if (options_.store == nullptr) return report;
+  for (const std::string& id : options_.store->ListIds()) {
+    auto stored = options_.store->Get(id);
+    if (!stored.ok()) {
+      spdlog::error("map store: skipping {}: {}", id, std::string(stored.status().message()));
+      ++report.skipped;
+      continue;
+    }
+    auto entry = EntryFromStored(*std::move(stored));
+    absl::MutexLock lock(&mu_);
+    IndexLocked(std::move(entry));
+    ++store_loads_;
+    ++report.loaded;
+  }
+  return report;
+}
+
+absl::StatusOr<std::shared_ptr<MapRegistry::Entry>> MapRegistry::FindOrLoad(
+    absl::string_view id, const StopCondition& wait) {
+  for (;;) {
+    std::shared_ptr<PendingRegistration> pending;
+    {
+      absl::MutexLock lock(&mu_);
+      if (auto it = index_.find(id); it != index_.end()) return it->second;
+      if (auto it = pending_.find(id); it != pending_.end()) pending = it->second;
+    }
+    if (pending) {
+      // Registered on this server right now: wait for it, then look again.
+      if (absl::Status s = Await(pending->done, wait); !s.ok()) return s;
+      if (!pending->result.ok()) return NotFound(id);
+      continue;
+    }
+    if (options_.store == nullptr) return NotFound(id);
+    auto stored = options_.store->Get(id);
+    if (!stored.ok()) {
+      if (!absl::IsNotFound(stored.status())) {
+        spdlog::error("map store: cannot load {}: {}", std::string(id),
+                      std::string(stored.status().message()));
+      }
+      return NotFound(id);
+    }
+    auto entry = EntryFromStored(*std::move(stored));
+    absl::MutexLock lock(&mu_);
+    ++store_loads_;
+    return IndexLocked(std::move(entry));
+  }
+}
+
+absl::StatusOr<std::shared_ptr<const PreparedMap>> MapRegistry::Acquire(
+    absl::string_view id, std::optional<double> robot_radius, const StopCondition& wait) {
+  auto found = FindOrLoad(id, wait);
+  if (!found.ok()) return found.status();
+  std::shared_ptr<Entry> entry = *std::move(found);
+  const double radius = robot_radius.value_or(entry->options.robot_radius);
+  if (!std::isfinite(radius) || radius < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("robot radius must be finite and >= 0 (got ", radius, ")"));
+  }
+  const uint64_t key = RadiusKey(radius);
+  std::shared_ptr<Prep> prep;
+  bool mine = false;
+  {
+    absl::MutexLock lock(&mu_);
+    Slot& slot = entry->slots[key];
+    if (slot.prepared) {
+      ++hits_;
+      lru_.splice(lru_.begin(), lru_, slot.lru);
+      // The lazily built visibility graph grows a prepared map.
+      const size_t bytes = PreparedBytes(*slot.prepared);
+      cache_bytes_ += bytes - slot.bytes;
+      slot.bytes = bytes;
+      return slot.prepared;
+    }
+    if (!slot.inflight) {
+      slot.inflight = std::make_shared<Prep>();
+      mine = true;
+      ++misses_;
+    }
+    prep = slot.inflight;
+  }
+  if (!mine) {
+    if (absl::Status s = Await(prep->done, wait); !s.ok()) return s;
+    return prep->result;
+  }
+  auto result =
+      PreparedMap::Create(*entry->map, ToPrepareOptions(entry->options, radius), PrepareStop());
+  {
+    absl::MutexLock lock(&mu_);
+    Slot& slot = entry->slots[key];
+    slot.inflight.reset();
+    if (result.ok()) {
+      ++preparations_;
+      auto it = index_.find(entry->id);
+      // A map deleted meanwhile is planned on this once but not cached.
+      if (it != index_.end() && it->second == entry) {
+        if (radius == entry->options.robot_radius) entry->stats = (*result)->stats();
+        AdmitLocked(entry.get(), key, *result);
+      }
+    } else {
+      ++preparation_failures_;
+      spdlog::warn("preparing map {} (radius {}) failed: {}", entry->id, radius,
+                   result.status().ToString());
+    }
+  }
+  prep->result = result;
+  prep->done.Notify();
+  return result;
+}
+
+void MapRegistry::AdmitLocked(Entry* entry, uint64_t key,
+                              std::shared_ptr<const PreparedMap> prepared) {
+  Slot& slot = entry->slots[key];
+  if (slot.prepared) return;
+  slot.bytes = PreparedBytes(*prepared);
+  slot.prepared = std::move(prepared);
+  lru_.push_front(LruKey{entry, key});
+  slot.lru = lru_.begin();
+  cache_bytes_ += slot.bytes;
+  EvictLocked();
+}
+
+void MapRegistry::EvictLocked() {
+  // The most recent entry stays even when it alone is over the limit: the
+  // request that prepared it is about to plan on it.
+  while (cache_bytes_ > options_.cache_bytes && lru_.size() > 1) {
+    const LruKey victim = lru_.back();
+    lru_.pop_back();
+    Slot& slot = victim.entry->slots[victim.radius_key];
+    cache_bytes_ -= slot.bytes;
+    slot.bytes = 0;
+    slot.prepared.reset();  // Requests planning on it keep their reference.
+    ++evictions_;
+  }
+}
+
+void MapRegistry::EraseLocked(absl::string_view id) {
+  auto it = index_.find(id);
+  if (it == index_.end()) return;
+  for (auto& [key, slot] : it->second->slots) {
+    if (slot.prepared) {
+      lru_.erase(slot.lru);
+      cache_bytes_ -= slot.bytes;
+      slot.prepared.reset();
+    }
+  }
+  index_.erase(it);
+}
+
+MapSummary MapRegistry::SummaryLocked(const Entry& entry) const {
+  MapSummary s;
+  s.id = entry.id;
+  s.name = MapName(*entry.map);
+  s.kind = std::string(MapKindName(*entry.map));
+  s.bounds = MapBounds(*entry.map);
+  s.options = entry.options;
+  s.stats = entry.stats;
+  auto it = entry.slots.find(RadiusKey(entry.options.robot_radius));
+  s.cached = it != entry.slots.end() && it->second.prepared != nullptr;
+  return s;
+}
+
+absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool* already) {
+  const MapStore* store = options_.store;
+  if (store != nullptr && store->Contains(map.id)) {
+    // Registered through another replica (or before a restart).
+    auto stored = store->Get(map.id);
+    if (stored.ok()) {
+      *already = true;
+      auto entry = EntryFromStored(*std::move(stored));
+      absl::MutexLock lock(&mu_);
+      ++store_loads_;
+      return SummaryLocked(*IndexLocked(std::move(entry)));
+    }
+    spdlog::error("map store: replacing unreadable {}: {}", map.id,
+                  std::string(stored.status().message()));
+  }
+  auto prepared = PreparedMap::Create(
+      *map.map, ToPrepareOptions(map.options, map.options.robot_radius), PrepareStop());
+  if (!prepared.ok()) {
+    absl::MutexLock lock(&mu_);
+    ++preparation_failures_;
+    return prepared.status();
+  }
+  StoredMap stored;
+  stored.id = map.id;
+  stored.options = map.options;
+  stored.map = map.map;
+  stored.stats = (*prepared)->stats();
+  stored.registered_unix_ms = absl::ToUnixMillis(absl::Now());
+  if (store != nullptr) {
+    // Durable before the caller hears OK.
+    if (absl::Status s = store->Put(stored); !s.ok()) return s;
+  }
+  auto entry = EntryFromStored(std::move(stored));
+  absl::MutexLock lock(&mu_);
+  ++preparations_;
+  std::shared_ptr<Entry> indexed = IndexLocked(entry);
+  if (indexed != entry) *already = true;  // A concurrent store load won.
+  AdmitLocked(indexed.get(), RadiusKey(map.options.robot_radius), *std::move(prepared));
+  return SummaryLocked(*indexed);
+}
+
+absl::StatusOr<MapRegistry::Registration> MapRegistry::Register(const CanonicalMap& map) {
+  std::shared_ptr<PendingRegistration> pending;
+  bool mine = false;
+  {
+    absl::MutexLock lock(&mu_);
+    if (auto it = index_.find(map.id); it != index_.end()) {
+      return Registration{SummaryLocked(*it->second), true};
+    }
+    auto [it, inserted] = pending_.try_emplace(map.id, nullptr);
+    if (inserted) {
+      it->second = std::make_shared<PendingRegistration>();
+      mine = true;
+    }
+    pending = it->second;
+  }
+  if (!mine) {
+    pending->done.WaitForNotification();
+    if (!pending->result.ok()) return pending->result.status();
+    return Registration{*pending->result, true};
+  }
+  bool already = false;
+  absl::StatusOr<MapSummary> result = DoRegister(map, &already);
+  {
+    absl::MutexLock lock(&mu_);
+    pending_.erase(map.id);
+  }
+  pending->result = result;
+  pending->done.Notify();
+  if (!result.ok()) return result.status();
+  return Registration{*std::move(result), already};
+}
+
+absl::StatusOr<MapSummary> MapRegistry::Get(absl::string_view id) {
+  const MapStore* store = options_.store;
+  {
+    absl::MutexLock lock(&mu_);
+    auto it = index_.find(id);
+    if (it != index_.end()) {
+      if (store == nullptr) return SummaryLocked(*it->second);
+    }
+  }
+  if (store != nullptr && !store->Contains(id)) {
+    // Deleted through another replica: forget it here too.
+    absl::MutexLock lock(&mu_);
+    if (pending_.contains(id)) return NotFound(id);
+    EraseLocked(id);
+    return NotFound(id);
+  }
+  auto entry = FindOrLoad(id, StopCondition());
+  if (!entry.ok()) return entry.status();
+  absl::MutexLock lock(&mu_);
+  return SummaryLocked(**entry);
+}
+
+std::vector<MapSummary> MapRegistry::List() {
+  if (const MapStore* store = options_.store) {
+    const std::vector<std::string> ids = store->ListIds();
+    std::vector<std::string> missing;
+    {
+      absl::MutexLock lock(&mu_);
+      std::vector<std::string> gone;
+      for (const auto& [id, entry] : index_) {
+        if (!std::binary_search(ids.begin(), ids.end(), id)) gone.push_back(id);
+      }
+      for (const std::string& id : gone) EraseLocked(id);
+      for (const std::string& id : ids) {
+        if (!index_.contains(id)) missing.push_back(id);
+      }
+    }
+    for (const std::string& id : missing) (void)FindOrLoad(id, StopCondition());
+  }
+  std::vector<MapSummary> out;
+  absl::MutexLock lock(&mu_);
+  out.reserve(index_.size());
+  for (const auto& [id, entry] : index_) out.push_back(SummaryLocked(*entry));
+  std::sort(out.begin(), out.end(),
+            [](const MapSummary& a, const MapSummary& b) { return a.id < b.id; });
+  return out;
+}
+
+absl::Status MapRegistry::Delete(absl::string_view id) {
+  bool found = false;
+  {
+    absl::MutexLock lock(&mu_);
+    found = index_.contains(id);
+    EraseLocked(id);
+  }
+  if (options_.store != nullptr) {
+    absl::Status s = options_.store->Remove(id);
+    if (s.ok()) {
+      found = true;
+    } else if (!absl::IsNotFound(s)) {
+      return s;
+    }
+  }
+  return found ? absl::OkStatus() : NotFound(id);
+}
+
+RegistryStats MapRegistry::Stats() const {
+  absl::MutexLock lock(&mu_);
+  RegistryStats s;
+  s.registered_maps = index_.size();
+  s.prepared_maps = lru_.size();
+  s.cache_bytes = cache_bytes_;
+  s.cache_limit_bytes = options_.cache_bytes;
+  s.hits = hits_;
+  s.misses = misses_;
+  s.evictions = evictions_;
+  s.preparations = preparations_;
+  s.preparation_failures = preparation_failures_;
+  s.store_loads = store_loads_;
+  return s;
+}
+
+}  // namespace dpnav::server

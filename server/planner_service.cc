@@ -1,0 +1,415 @@
+#include "server/planner_service.h"
+
+#include <chrono>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
+#include "core/planner.h"
+#include "server/request_validation.h"
+#include "server/status_mapping.h"
+#include "spdlog/spdlog.h"
+
+namespace dpnav::server {
+
+// One RPC in flight. Owned by gRPC from the handler's return until OnDone.
+// Exactly one Reply() per call, from the reactor (fast failures) or from the
+// worker that ran the job; nothing touches the Call after its Reply().
+class PlannerService::Call final : public grpc::ServerUnaryReactor {
+ public:
+  Call(Metrics* metrics, absl::string_view method, grpc::CallbackServerContext* ctx)
+      : metrics_(metrics), method_(method), arrival_(absl::Now()) {
+    const auto deadline = ctx->deadline();
+    deadline_ = deadline == std::chrono::system_clock::time_point::max()
+                    ? absl::InfiniteFuture()
+                    : absl::FromChrono(deadline);
+  }
+
+  void OnCancel() override { cancelled_.store(true, std::memory_order_relaxed); }
+  void OnDone() override { delete this; }
+
+  void Reply(const grpc::Status& status) {
+    const double seconds = absl::ToDoubleSeconds(absl::Now() - arrival_);
+    const absl::string_view code = GrpcCodeName(status.error_code());
+    metrics_->RecordRpc(method_, code, seconds);
+    if (spdlog::should_log(spdlog::level::debug)) {
+      spdlog::debug("{} {} {:.3f} ms{}{}", std::string(method_), std::string(code), seconds * 1e3,
+                    status.ok() ? "" : ": ", status.error_message());
+    }
+    Finish(status);
+  }
+
+  bool cancelled() const { return cancelled_.load(std::memory_order_relaxed); }
+  absl::Time arrival() const { return arrival_; }
+  absl::Time deadline() const { return deadline_; }
+  // Valid until Reply().
+  StopCondition Stop() const {
+    return StopCondition(deadline_, [this] { return cancelled(); });
+  }
+
+ private:
+  Metrics* const metrics_;
+  const absl::string_view method_;  // A literal.
+  const absl::Time arrival_;
+  absl::Time deadline_;
+  std::atomic<bool> cancelled_{false};
+};
+
+namespace {
+
+void SetPoint(const Vec2& p, v1::Point* out) {
+  out->set_x(p.x());
+  out->set_y(p.y());
+}
+
+std::string PointText(const v1::Point& p) { return absl::StrCat("(", p.x(), ", ", p.y(), ")"); }
+
+void FillResult(const PlanResult& r, int64_t queue_us, v1::PlanPathResponse* out) {
+  out->set_outcome(ToProtoOutcome(r.outcome));
+  out->set_message(r.message);
+  out->mutable_path()->Reserve(static_cast<int>(r.path.size()));
+  for (const Vec2& p : r.path) SetPoint(p, out->add_path());
+  out->set_length(r.length);
+  out->set_initial_length(r.initial_length);
+  out->set_goal_adjusted(r.goal_adjusted);
+  SetPoint(r.goal_used, out->mutable_goal_used());
+  out->set_queue_us(queue_us);
+  out->set_plan_us(static_cast<int64_t>(r.total_us));
+  v1::PlanCounters* c = out->mutable_counters();
+  c->set_graph_vertices(r.counters.graph_vertices);
+  c->set_graph_arcs(r.counters.graph_arcs);
+  c->set_expanded_nodes(r.counters.expanded_nodes);
+  c->set_dp_iterations(r.counters.dp_iterations);
+  c->set_collision_checks(r.counters.collision_checks);
+}
+
+grpc::Status StopStatus(StopReason reason, absl::string_view when) {
+  if (reason == StopReason::kCancelled) {
+    return grpc::Status(grpc::StatusCode::CANCELLED, absl::StrCat("cancelled ", when));
+  }
+  return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                      absl::StrCat("deadline exceeded ", when));
+}
+
+}  // namespace
+
+void ToProtoInfo(const MapSummary& s, v1::MapInfo* info) {
+  info->set_map_id(s.id);
+  info->set_name(s.name);
+  info->set_kind(s.kind);
+  info->set_min_x(s.bounds.min.x());
+  info->set_min_y(s.bounds.min.y());
+  info->set_max_x(s.bounds.max.x());
+  info->set_max_y(s.bounds.max.y());
+  EncodeOptions(s.options, info->mutable_options());
+  info->set_raster_width(static_cast<uint32_t>(s.stats.raster_width));
+  info->set_raster_height(static_cast<uint32_t>(s.stats.raster_height));
+  info->set_skeleton_vertices(s.stats.skeleton_vertices);
+  info->set_skeleton_arcs(s.stats.skeleton_arcs);
+  info->set_prepare_ms(s.stats.prepare_ms);
+  info->set_bytes_held(s.stats.bytes_held);
+  info->set_cached(s.cached);
+}
+
+PlannerService::PlannerService(Deps deps) : deps_(std::move(deps)), auth_(deps_.auth_token) {}
+
+grpc::Status PlannerService::CheckServing() const {
+  switch (state_.load()) {
+    case State::kServing:
+      return grpc::Status::OK;
+    case State::kStarting:
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                          "the server is starting (reading its map store); retry shortly");
+    case State::kDraining:
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+  }
+  return grpc::Status(grpc::StatusCode::UNAVAILABLE, "not serving");
+}
+
+void PlannerService::Enqueue(WorkerPool* pool, Call* call, std::function<void()> work) {
+  WorkerPool::Job job;
+  job.deadline = call->deadline();
+  job.run = [call, work = std::move(work)] {
+    if (call->cancelled()) {
+      call->Reply(StopStatus(StopReason::kCancelled, "before the call left the queue"));
+      return;
+    }
+    work();
+  };
+  job.expired = [call] {
+    call->Reply(grpc::Status(
+        grpc::StatusCode::DEADLINE_EXCEEDED,
+        absl::StrFormat("deadline exceeded after %.1f ms in the queue, before any work",
+                        absl::ToDoubleMilliseconds(absl::Now() - call->arrival()))));
+  };
+  if (absl::Status s = pool->Submit(std::move(job)); !s.ok()) call->Reply(ToGrpcStatus(s));
+}
+
+// ---------------------------------------------------------------- planning
+
+grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* ctx,
+                                                   const v1::PlanPathRequest* request,
+                                                   v1::PlanPathResponse* response) {
+  auto* call = new Call(deps_.metrics, "PlanPath", ctx);
+  if (deps_.recorder != nullptr) deps_.recorder->Record(*request, call->arrival());
+  grpc::Status s = CheckServing();
+  if (s.ok()) s = ToGrpcStatus(CheckPlanPath(*request));
+  if (!s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.plan_pool, call,
+          [this, call, request, response] { RunPlanPath(call, request, response); });
+  return call;
+}
+
+void PlannerService::RunPlanPath(Call* call, const v1::PlanPathRequest* request,
+                                 v1::PlanPathResponse* response) {
+  const absl::Time started = absl::Now();
+  const int64_t queue_us = absl::ToInt64Microseconds(started - call->arrival());
+  deps_.metrics->RecordQueueWait(absl::ToDoubleSeconds(started - call->arrival()));
+  const v1::PlanOptions& options = request->options();
+  auto prepared = deps_.registry->Acquire(request->map_id(), RobotRadiusOf(options), call->Stop());
+  if (!prepared.ok()) return call->Reply(ToGrpcStatus(prepared.status()));
+  const PlanRequest plan = ToPlanRequest(options, request->start(), request->goal());
+  // W, cell size and iterations against this map (core's messages).
+  if (auto dp = ResolveDpOptions(**prepared, plan.planner, plan.dp); !dp.ok()) {
+    return call->Reply(ToGrpcStatus(dp.status()));
+  }
+  const PlanResult result = Plan(**prepared, plan, call->Stop());
+  deps_.metrics->RecordPlan(PlannerKindName(plan.planner), PlanOutcomeName(result.outcome),
+                            result.total_us * 1e-6);
+  if (OutcomeIsRpcError(result.outcome)) {
+    return call->Reply(OutcomeRpcStatus(result.outcome, result.message));
+  }
+  FillResult(result, queue_us, response);
+  call->Reply(grpc::Status::OK);
+}
+
+grpc::ServerUnaryReactor* PlannerService::PlanPaths(grpc::CallbackServerContext* ctx,
+                                                    const v1::PlanPathsRequest* request,
+                                                    v1::PlanPathsResponse* response) {
+  auto* call = new Call(deps_.metrics, "PlanPaths", ctx);
+  if (deps_.recorder != nullptr) deps_.recorder->Record(*request, call->arrival());
+  grpc::Status s = CheckServing();
+  if (s.ok()) s = ToGrpcStatus(CheckPlanPaths(*request, deps_.limits.max_batch));
+  if (!s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.plan_pool, call,
+          [this, call, request, response] { RunPlanPaths(call, request, response); });
+  return call;
+}
+
+void PlannerService::RunPlanPaths(Call* call, const v1::PlanPathsRequest* request,
+                                  v1::PlanPathsResponse* response) {
+  const absl::Time started = absl::Now();
+  const int64_t queue_us = absl::ToInt64Microseconds(started - call->arrival());
+  deps_.metrics->RecordQueueWait(absl::ToDoubleSeconds(started - call->arrival()));
+  const v1::PlanOptions& options = request->options();
+  auto prepared = deps_.registry->Acquire(request->map_id(), RobotRadiusOf(options), call->Stop());
+  if (!prepared.ok()) return call->Reply(ToGrpcStatus(prepared.status()));
+  const StopCondition stop = call->Stop();
+  response->mutable_results()->Reserve(request->queries_size());
+  for (int k = 0; k < request->queries_size(); ++k) {
+    const v1::PlanQuery& q = request->queries(k);
+    const PlanRequest plan = ToPlanRequest(options, q.start(), q.goal());
+    if (k == 0) {
+      if (auto dp = ResolveDpOptions(**prepared, plan.planner, plan.dp); !dp.ok()) {
+        return call->Reply(ToGrpcStatus(dp.status()));
+      }
+    }
+    if (StopReason why = stop.Check(); why != StopReason::kNone) {
+      return call->Reply(
+          StopStatus(why, absl::StrCat("after ", k, " of ", request->queries_size(), " queries")));
+    }
+    const PlanResult result = Plan(**prepared, plan, stop);
+    deps_.metrics->RecordPlan(PlannerKindName(plan.planner), PlanOutcomeName(result.outcome),
+                              result.total_us * 1e-6);
+    if (result.outcome == PlanOutcome::kDeadlineExceeded ||
+        result.outcome == PlanOutcome::kCancelled) {
+      return call->Reply(
+          OutcomeRpcStatus(result.outcome, absl::StrCat("queries[", k, "]: ", result.message)));
+    }
+    FillResult(result, queue_us, response->add_results());
+  }
+  call->Reply(grpc::Status::OK);
+}
+
+grpc::ServerUnaryReactor* PlannerService::ValidatePath(grpc::CallbackServerContext* ctx,
+                                                       const v1::ValidatePathRequest* request,
+                                                       v1::ValidatePathResponse* response) {
+  auto* call = new Call(deps_.metrics, "ValidatePath", ctx);
+  grpc::Status s = CheckServing();
+  if (s.ok()) s = ToGrpcStatus(CheckValidatePath(*request, deps_.limits.max_path_points));
+  if (!s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.plan_pool, call,
+          [this, call, request, response] { RunValidatePath(call, request, response); });
+  return call;
+}
+
+void PlannerService::RunValidatePath(Call* call, const v1::ValidatePathRequest* request,
+                                     v1::ValidatePathResponse* response) {
+  std::optional<double> radius;
+  if (request->has_robot_radius()) radius = request->robot_radius();
+  auto prepared = deps_.registry->Acquire(request->map_id(), radius, call->Stop());
+  if (!prepared.ok()) return call->Reply(ToGrpcStatus(prepared.status()));
+  const CollisionChecker& checker = (*prepared)->checker();
+  const StopCondition stop = call->Stop();
+  Polyline path;
+  path.reserve(request->path_size());
+  for (const v1::Point& p : request->path()) path.emplace_back(p.x(), p.y());
+  int first_invalid = -1;
+  std::string message;
+  // Along the path: each point, then the segment that reaches it.
+  for (size_t i = 0; i < path.size() && first_invalid < 0; ++i) {
+    if (i % 1024 == 1023) {
+      if (StopReason why = stop.Check(); why != StopReason::kNone) {
+        return call->Reply(StopStatus(why, "while validating"));
+      }
+    }
+    const v1::Point& p = request->path(static_cast<int>(i));
+    if (!checker.Inside(path[i])) {
+      first_invalid = static_cast<int>(i);
+      message = absl::StrCat("path[", i, "] ", PointText(p), " is outside the map");
+    } else if (!checker.PointFree(path[i])) {
+      first_invalid = static_cast<int>(i);
+      message = absl::StrCat("path[", i, "] ", PointText(p), " is inside an obstacle");
+    } else if (i > 0 && !checker.SegmentFree(path[i - 1], path[i])) {
+      first_invalid = static_cast<int>(i - 1);
+      message =
+          absl::StrCat("segment ", i - 1, " ", PointText(request->path(static_cast<int>(i - 1))),
+                       " -> ", PointText(p), " crosses an obstacle");
+    }
+  }
+  response->set_valid(first_invalid < 0);
+  response->set_first_invalid_index(first_invalid);
+  response->set_message(first_invalid < 0 ? "path is free" : message);
+  response->set_length(PathLength(path));
+  call->Reply(grpc::Status::OK);
+}
+
+grpc::ServerUnaryReactor* PlannerService::Ping(grpc::CallbackServerContext* ctx,
+                                               const v1::PingRequest* request,
+                                               v1::PingResponse* response) {
+  auto* call = new Call(deps_.metrics, "Ping", ctx);
+  if (grpc::Status s = CheckServing(); !s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  response->set_payload(request->payload());
+  response->set_server_id(deps_.server_id);
+  if (!request->via_pool()) {
+    call->Reply(grpc::Status::OK);
+    return call;
+  }
+  Enqueue(deps_.plan_pool, call, [call] { call->Reply(grpc::Status::OK); });
+  return call;
+}
+
+// ----------------------------------------------------------- administration
+
+grpc::ServerUnaryReactor* PlannerService::RegisterMap(grpc::CallbackServerContext* ctx,
+                                                      const v1::RegisterMapRequest* request,
+                                                      v1::RegisterMapResponse* response) {
+  auto* call = new Call(deps_.metrics, "RegisterMap", ctx);
+  grpc::Status s = auth_.Check(*ctx);
+  if (s.ok()) s = CheckServing();
+  if (s.ok() && request->map().kind_case() == v1::Map::KIND_NOT_SET) {
+    s = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                     "map: no map given (set one of rect_world, grid or encoded)");
+  }
+  if (!s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.admin_pool, call,
+          [this, call, request, response] { RunRegisterMap(call, request, response); });
+  return call;
+}
+
+void PlannerService::RunRegisterMap(Call* call, const v1::RegisterMapRequest* request,
+                                    v1::RegisterMapResponse* response) {
+  auto decoded = DecodeRegistration(request->map(), request->options(), deps_.limits.map);
+  if (!decoded.ok()) {
+    spdlog::info("RegisterMap refused: {}", decoded.status().ToString());
+    return call->Reply(ToGrpcStatus(decoded.status()));
+  }
+  auto registered = deps_.registry->Register(*decoded);
+  if (!registered.ok()) {
+    spdlog::warn("RegisterMap {} failed: {}", decoded->id, registered.status().ToString());
+    return call->Reply(ToGrpcStatus(registered.status()));
+  }
+  const MapSummary& m = registered->summary;
+  spdlog::info(
+      "map {} '{}' {}: {} {:.6g}x{:.6g} radius {:.6g}, raster {}x{}, skeleton {} vertices {} "
+      "arcs, prepared in {:.1f} ms, {} bytes",
+      m.id, m.name, registered->already_registered ? "already registered" : "registered", m.kind,
+      m.bounds.Width(), m.bounds.Height(), m.options.robot_radius, m.stats.raster_width,
+      m.stats.raster_height, m.stats.skeleton_vertices, m.stats.skeleton_arcs, m.stats.prepare_ms,
+      m.stats.bytes_held);
+  response->set_map_id(m.id);
+  response->set_already_registered(registered->already_registered);
+  ToProtoInfo(m, response->mutable_info());
+  call->Reply(grpc::Status::OK);
+}
+
+grpc::ServerUnaryReactor* PlannerService::GetMap(grpc::CallbackServerContext* ctx,
+                                                 const v1::GetMapRequest* request,
+                                                 v1::GetMapResponse* response) {
+  auto* call = new Call(deps_.metrics, "GetMap", ctx);
+  grpc::Status s = CheckServing();
+  if (s.ok()) s = ToGrpcStatus(CheckMapId(request->map_id()));
+  if (!s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.admin_pool, call, [this, call, request, response] {
+    auto summary = deps_.registry->Get(request->map_id());
+    if (!summary.ok()) return call->Reply(ToGrpcStatus(summary.status()));
+    ToProtoInfo(*summary, response->mutable_info());
+    call->Reply(grpc::Status::OK);
+  });
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* ctx,
+                                                   const v1::ListMapsRequest* /*request*/,
+                                                   v1::ListMapsResponse* response) {
+  auto* call = new Call(deps_.metrics, "ListMaps", ctx);
+  if (grpc::Status s = CheckServing(); !s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.admin_pool, call, [this, call, response] {
+    for (const MapSummary& m : deps_.registry->List()) ToProtoInfo(m, response->add_maps());
+    call->Reply(grpc::Status::OK);
+  });
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlannerService::DeleteMap(grpc::CallbackServerContext* ctx,
+                                                    const v1::DeleteMapRequest* request,
+                                                    v1::DeleteMapResponse* /*response*/) {
+  auto* call = new Call(deps_.metrics, "DeleteMap", ctx);
+  grpc::Status s = auth_.Check(*ctx);
+  if (s.ok()) s = CheckServing();
+  if (s.ok()) s = ToGrpcStatus(CheckMapId(request->map_id()));
+  if (!s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.admin_pool, call, [this, call, request] {
+    absl::Status deleted = deps_.registry->Delete(request->map_id());
+    if (deleted.ok()) spdlog::info("map {} deleted", request->map_id());
+    call->Reply(ToGrpcStatus(deleted));
+  });
+  return call;
+}
+
+}  // namespace dpnav::server

@@ -1,0 +1,110 @@
+// dpnav.v1.PathPlanner on gRPC's callback API.
+//
+// Each RPC's reactor only validates the request (cheap, map-independent
+// checks), records it (`--record`) and hands a job to a pool, then returns:
+// no reactor ever blocks. PlanPath, PlanPaths, ValidatePath (and Ping with
+// via_pool) run on the planning pool; RegisterMap, GetMap, ListMaps and
+// DeleteMap on the admin pool, because they may prepare maps or touch the
+// store. The worker looks the map up (MapRegistry::Acquire), plans with a
+// StopCondition bound to the call's deadline and to a cancel flag that the
+// reactor's OnCancel() sets, and calls Finish().
+//
+// Status codes: see status_mapping.h and README "Status codes".
+//
+// Thread-safe (gRPC calls it from many threads).
+#ifndef DPNAV_SERVER_PLANNER_SERVICE_H_
+#define DPNAV_SERVER_PLANNER_SERVICE_H_
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "dpnav/v1/dpnav.grpc.pb.h"
+#include "server/bearer_auth.h"
+#include "server/map_codec.h"
+#include "server/map_registry.h"
+#include "server/metrics.h"
+#include "server/request_recorder.h"
+#include "server/worker_pool.h"
+
+namespace dpnav::server {
+
+struct ServiceLimits {
+  int max_batch = 1000;             // PlanPaths queries per call.
+  size_t max_path_points = 100000;  // ValidatePath points per call.
+  MapLimits map;
+};
+
+class PlannerService final : public v1::PathPlanner::CallbackService {
+ public:
+  enum class State { kStarting, kServing, kDraining };
+
+  struct Deps {
+    MapRegistry* registry = nullptr;
+    WorkerPool* plan_pool = nullptr;
+    WorkerPool* admin_pool = nullptr;
+    Metrics* metrics = nullptr;
+    RequestRecorder* recorder = nullptr;  // Null: not recording.
+    std::string auth_token;               // Empty: no token needed.
+    std::string server_id;
+    ServiceLimits limits;
+  };
+
+  explicit PlannerService(Deps deps);
+
+  void SetState(State state) { state_.store(state); }
+  // Set before the state first becomes kServing (Ping reads it after
+  // checking the state, which orders the two).
+  void set_server_id(std::string id) { deps_.server_id = std::move(id); }
+  State state() const { return state_.load(); }
+
+  grpc::ServerUnaryReactor* RegisterMap(grpc::CallbackServerContext* ctx,
+                                        const v1::RegisterMapRequest* request,
+                                        v1::RegisterMapResponse* response) override;
+  grpc::ServerUnaryReactor* GetMap(grpc::CallbackServerContext* ctx,
+                                   const v1::GetMapRequest* request,
+                                   v1::GetMapResponse* response) override;
+  grpc::ServerUnaryReactor* ListMaps(grpc::CallbackServerContext* ctx,
+                                     const v1::ListMapsRequest* request,
+                                     v1::ListMapsResponse* response) override;
+  grpc::ServerUnaryReactor* DeleteMap(grpc::CallbackServerContext* ctx,
+                                      const v1::DeleteMapRequest* request,
+                                      v1::DeleteMapResponse* response) override;
+  grpc::ServerUnaryReactor* PlanPath(grpc::CallbackServerContext* ctx,
+                                     const v1::PlanPathRequest* request,
+                                     v1::PlanPathResponse* response) override;
+  grpc::ServerUnaryReactor* PlanPaths(grpc::CallbackServerContext* ctx,
+                                      const v1::PlanPathsRequest* request,
+                                      v1::PlanPathsResponse* response) override;
+  grpc::ServerUnaryReactor* ValidatePath(grpc::CallbackServerContext* ctx,
+                                         const v1::ValidatePathRequest* request,
+                                         v1::ValidatePathResponse* response) override;
+  grpc::ServerUnaryReactor* Ping(grpc::CallbackServerContext* ctx, const v1::PingRequest* request,
+                                 v1::PingResponse* response) override;
+
+ private:
+  class Call;
+  grpc::Status CheckServing() const;
+  // Runs `work` on `pool` for `call`, answering CANCELLED / DEADLINE_EXCEEDED
+  // / RESOURCE_EXHAUSTED itself when the job cannot run.
+  void Enqueue(WorkerPool* pool, Call* call, std::function<void()> work);
+
+  void RunPlanPath(Call* call, const v1::PlanPathRequest* request, v1::PlanPathResponse* response);
+  void RunPlanPaths(Call* call, const v1::PlanPathsRequest* request,
+                    v1::PlanPathsResponse* response);
+  void RunValidatePath(Call* call, const v1::ValidatePathRequest* request,
+                       v1::ValidatePathResponse* response);
+  void RunRegisterMap(Call* call, const v1::RegisterMapRequest* request,
+                      v1::RegisterMapResponse* response);
+
+  Deps deps_;
+  BearerAuth auth_;
+  std::atomic<State> state_{State::kStarting};
+};
+
+// Conversions used by the service (exposed for tests).
+void ToProtoInfo(const MapSummary& summary, v1::MapInfo* info);
+
+}  // namespace dpnav::server
+
+#endif  // DPNAV_SERVER_PLANNER_SERVICE_H_

@@ -1,0 +1,282 @@
+#include "server/server.h"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/notification.h"
+#include "absl/time/clock.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "grpcpp/security/server_credentials.h"
+#include "grpcpp/server.h"
+#include "grpcpp/server_builder.h"
+#include "spdlog/spdlog.h"
+
+namespace dpnav::server {
+namespace {
+
+absl::StatusOr<std::string> ReadPem(const std::string& path, absl::string_view flag) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::InvalidArgumentError(absl::StrCat(flag, ": cannot read ", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().empty())
+    return absl::InvalidArgumentError(absl::StrCat(flag, ": ", path, " is empty"));
+  return text.str();
+}
+
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> MakeCredentials(const ServerOptions& o) {
+  if (o.tls_cert.empty() && o.tls_key.empty()) {
+    if (!o.tls_client_ca.empty()) {
+      return absl::InvalidArgumentError("--tls-client-ca needs --tls-cert and --tls-key");
+    }
+    return grpc::InsecureServerCredentials();
+  }
+  if (o.tls_cert.empty() || o.tls_key.empty()) {
+    return absl::InvalidArgumentError("TLS needs both --tls-cert and --tls-key");
+  }
+  auto cert = ReadPem(o.tls_cert, "--tls-cert");
+  if (!cert.ok()) return cert.status();
+  auto key = ReadPem(o.tls_key, "--tls-key");
+  if (!key.ok()) return key.status();
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  if (!o.tls_client_ca.empty()) {
+    auto ca = ReadPem(o.tls_client_ca, "--tls-client-ca");
+    if (!ca.ok()) return ca.status();
+    ssl.pem_root_certs = *ca;
+    ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  return grpc::SslServerCredentials(ssl);
+}
+
+absl::Status CheckOptions(const ServerOptions& o) {
+  if (o.port < 0 || o.port > 65535) {
+    return absl::InvalidArgumentError(absl::StrCat("--port must be 0..65535 (got ", o.port, ")"));
+  }
+  if (o.metrics_port < -1 || o.metrics_port > 65535) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--metrics-port must be 0..65535 (got ", o.metrics_port, ")"));
+  }
+  if (o.workers < 0) return absl::InvalidArgumentError("--workers must be >= 0");
+  if (o.max_batch < 1) return absl::InvalidArgumentError("--max-batch must be >= 1");
+  if (o.max_message_bytes < 1024) {
+    return absl::InvalidArgumentError("--max-message-bytes must be >= 1024");
+  }
+  if (o.max_map_cells < 1) return absl::InvalidArgumentError("--max-map-cells must be >= 1");
+  if (o.shutdown_grace < absl::ZeroDuration()) {
+    return absl::InvalidArgumentError("--shutdown-grace must be >= 0");
+  }
+  if (o.listen.empty()) return absl::InvalidArgumentError("--listen is empty");
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+std::string ListenAddress(const std::string& host, int port) {
+  if (absl::StrContains(host, ':') && !absl::StartsWith(host, "[")) {
+    return absl::StrCat("[", host, "]:", port);
+  }
+  return absl::StrCat(host, ":", port);
+}
+
+Server::Server(ServerOptions options) : options_(std::move(options)) {}
+
+Server::~Server() { Shutdown(); }
+
+absl::Status Server::Listen() {
+  if (grpc_server_) return absl::FailedPreconditionError("already listening");
+  if (absl::Status s = CheckOptions(options_); !s.ok()) return s;
+  auto creds = MakeCredentials(options_);
+  if (!creds.ok()) return creds.status();
+  if (!options_.map_store.empty()) {
+    auto store = MapStore::Open(options_.map_store);
+    if (!store.ok()) return store.status();
+    store_ = *std::move(store);
+  }
+  if (!options_.record_path.empty()) {
+    auto recorder = RequestRecorder::Open(options_.record_path);
+    if (!recorder.ok()) return recorder.status();
+    recorder_ = *std::move(recorder);
+  }
+  registry_ =
+      std::make_unique<MapRegistry>(MapRegistry::Options{options_.cache_bytes, store_.get()});
+  const int workers = options_.workers > 0
+                          ? options_.workers
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  plan_pool_ = std::make_unique<WorkerPool>("plan", workers, options_.queue);
+  admin_pool_ = std::make_unique<WorkerPool>("admin", std::max(1, options_.admin_workers),
+                                             options_.admin_queue);
+
+  PlannerService::Deps deps;
+  deps.registry = registry_.get();
+  deps.plan_pool = plan_pool_.get();
+  deps.admin_pool = admin_pool_.get();
+  deps.metrics = &metrics_;
+  deps.recorder = recorder_.get();
+  deps.auth_token = options_.auth_token;
+  deps.limits.max_batch = options_.max_batch;
+  deps.limits.max_path_points = options_.max_path_points;
+  deps.limits.map.max_cells = options_.max_map_cells;
+  service_ = std::make_unique<PlannerService>(std::move(deps));
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  const std::string address = ListenAddress(options_.listen, options_.port);
+  builder.AddListeningPort(address, *creds, &port_);
+  builder.RegisterService(service_.get());
+  builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
+  grpc_server_ = builder.BuildAndStart();
+  if (!grpc_server_ || port_ == 0) {
+    grpc_server_.reset();
+    return absl::UnavailableError(
+        absl::StrCat("cannot listen on ", address, " (address in use or not local?)"));
+  }
+  char host[256] = "localhost";
+  ::gethostname(host, sizeof host - 1);
+  service_->set_server_id(absl::StrCat(host, ":", port_, "/", ::getpid()));
+  SetServing(false);
+  AddCollectors();
+  if (options_.metrics_port >= 0) {
+    metrics_http_ = std::make_unique<MetricsHttpServer>(&metrics_);
+    if (absl::Status s = metrics_http_->Start(options_.listen, options_.metrics_port); !s.ok()) {
+      Shutdown();
+      return s;
+    }
+    spdlog::info("metrics on http://{}/metrics",
+                 ListenAddress(options_.listen, metrics_http_->port()));
+  }
+  spdlog::info("listening on {}{} ({} workers, queue {}, cache {} MiB, store {})",
+               ListenAddress(options_.listen, port_),
+               options_.tls_cert.empty()
+                   ? ""
+                   : (options_.tls_client_ca.empty() ? " (TLS)" : " (mutual TLS)"),
+               workers, options_.queue, options_.cache_bytes >> 20,
+               store_ ? store_->dir() : std::string("none, memory only"));
+  return absl::OkStatus();
+}
+
+absl::Status Server::LoadStore() {
+  if (!grpc_server_) return absl::FailedPreconditionError("Listen() first");
+  if (store_) {
+    const absl::Time t0 = absl::Now();
+    const MapRegistry::LoadReport report = registry_->LoadStore();
+    spdlog::info("map store {}: {} maps loaded, {} unreadable files skipped ({:.1f} ms)",
+                 store_->dir(), report.loaded, report.skipped,
+                 absl::ToDoubleMilliseconds(absl::Now() - t0));
+  }
+  {
+    absl::MutexLock lock(&mu_);
+    if (shutting_down_) return absl::UnavailableError("shutting down");
+  }
+  SetServing(true);
+  return absl::OkStatus();
+}
+
+absl::Status Server::Start() {
+  if (absl::Status s = Listen(); !s.ok()) return s;
+  return LoadStore();
+}
+
+void Server::SetServing(bool serving) {
+  service_->SetState(serving ? PlannerService::State::kServing
+                             : (service_->state() == PlannerService::State::kStarting
+                                    ? PlannerService::State::kStarting
+                                    : PlannerService::State::kDraining));
+  if (grpc::HealthCheckServiceInterface* health = grpc_server_->GetHealthCheckService()) {
+    health->SetServingStatus(serving);  // "" and every service.
+  }
+}
+
+void Server::BeginShutdown() {
+  if (!grpc_server_) return;
+  service_->SetState(PlannerService::State::kDraining);
+  if (grpc::HealthCheckServiceInterface* health = grpc_server_->GetHealthCheckService()) {
+    health->SetServingStatus(false);
+  }
+}
+
+void Server::Shutdown() {
+  {
+    absl::MutexLock lock(&mu_);
+    if (shutting_down_) {
+      mu_.Await(absl::Condition(&shut_down_));
+      return;
+    }
+    shutting_down_ = true;
+  }
+  if (grpc_server_) {
+    spdlog::info("shutting down: draining calls for up to {}",
+                 absl::FormatDuration(options_.shutdown_grace));
+    BeginShutdown();
+    absl::Notification drained;
+    // Past the grace, preparations in progress are stopped too (gRPC cancels
+    // the calls, which stops their planning).
+    std::thread watchdog([&] {
+      if (!drained.WaitForNotificationWithTimeout(options_.shutdown_grace)) registry_->Stop();
+    });
+    grpc_server_->Shutdown(absl::ToChronoTime(absl::Now() + options_.shutdown_grace));
+    drained.Notify();
+    watchdog.join();
+    plan_pool_->Shutdown();
+    admin_pool_->Shutdown();
+    if (metrics_http_) metrics_http_->Stop();
+    spdlog::info("shut down");
+  }
+  absl::MutexLock lock(&mu_);
+  shut_down_ = true;
+}
+
+void Server::Wait() {
+  absl::MutexLock lock(&mu_);
+  mu_.Await(absl::Condition(&shut_down_));
+}
+
+int Server::metrics_port() const { return metrics_http_ ? metrics_http_->port() : -1; }
+
+std::string Server::address() const { return ListenAddress(options_.listen, port_); }
+
+void Server::AddCollectors() {
+  metrics_.AddCollector([this](std::string* out) {
+    const WorkerPool::Stats plan = plan_pool_->GetStats();
+    const WorkerPool::Stats admin = admin_pool_->GetStats();
+    AppendGauge(out, "dpnav_queue_depth", "Planning jobs waiting for a worker.", plan.queued);
+    AppendGauge(out, "dpnav_queue_capacity", "Planning queue capacity (--queue).", plan.capacity);
+    AppendGauge(out, "dpnav_workers", "Planning worker threads (--workers).", plan.workers);
+    AppendGauge(out, "dpnav_workers_busy", "Planning workers running a job.", plan.busy);
+    AppendCounter(out, "dpnav_queue_rejected_total",
+                  "Planning calls refused with RESOURCE_EXHAUSTED: queue full.", plan.rejected);
+    AppendCounter(out, "dpnav_queue_expired_total",
+                  "Planning calls whose deadline passed in the queue (not run).", plan.expired);
+    AppendGauge(out, "dpnav_admin_queue_depth", "Admin jobs waiting for a worker.", admin.queued);
+    const RegistryStats r = registry_->Stats();
+    AppendGauge(out, "dpnav_registered_maps", "Maps this server holds.", r.registered_maps);
+    AppendGauge(out, "dpnav_prepared_maps", "Prepared maps in the cache (map x radius).",
+                r.prepared_maps);
+    AppendGauge(out, "dpnav_cache_bytes", "Bytes held by prepared maps.", r.cache_bytes);
+    AppendGauge(out, "dpnav_cache_limit_bytes", "Cache bound (--cache-bytes).",
+                r.cache_limit_bytes);
+    AppendCounter(out, "dpnav_cache_hits_total", "Prepared-map lookups that hit the cache.",
+                  r.hits);
+    AppendCounter(out, "dpnav_cache_misses_total",
+                  "Prepared-map lookups that started a preparation.", r.misses);
+    AppendCounter(out, "dpnav_cache_evictions_total", "Prepared maps evicted (LRU).", r.evictions);
+    AppendCounter(out, "dpnav_map_preparations_total", "Successful map preparations.",
+                  r.preparations);
+    AppendCounter(out, "dpnav_map_preparation_failures_total", "Failed map preparations.",
+                  r.preparation_failures);
+    AppendCounter(out, "dpnav_store_loads_total", "Maps read from the map store.", r.store_loads);
+    AppendGauge(out, "dpnav_serving", "1 when serving, 0 while starting or shutting down.",
+                service_->state() == PlannerService::State::kServing ? 1 : 0);
+    AppendCounter(out, "dpnav_recorded_requests_total", "Requests written by --record.",
+                  recorder_ ? recorder_->records() : 0);
+  });
+}
+
+}  // namespace dpnav::server

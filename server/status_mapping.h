@@ -1,0 +1,42 @@
+// The one table that turns dpnav's outcomes and absl::Status values into what
+// goes on the wire: gRPC status codes for request-level faults and the
+// dpnav.v1.PlanOutcome enum for planning outcomes. Every RPC handler answers
+// through these functions, so the README's status table is this file.
+//
+// Pure functions of their arguments: thread-safe.
+#ifndef DPNAV_SERVER_STATUS_MAPPING_H_
+#define DPNAV_SERVER_STATUS_MAPPING_H_
+
+#include "absl/status/status.h"
+#include "absl/strings/string_view.h"
+#include "core/plan_types.h"
+#include "dpnav/v1/dpnav.pb.h"
+#include "grpcpp/support/status.h"
+
+namespace dpnav::server {
+
+// absl::Status -> grpc::Status with the same code and message.
+grpc::Status ToGrpcStatus(const absl::Status& status);
+
+// A core planning outcome as the proto enum.
+v1::PlanOutcome ToProtoOutcome(PlanOutcome outcome);
+
+// The request-level status of a single planning call that ended in `outcome`:
+// OK for planning outcomes (OK, START_/GOAL_OUTSIDE_MAP, START_/GOAL_OCCUPIED,
+// NO_PATH: the caller reads the enum), DEADLINE_EXCEEDED, CANCELLED or
+// INVALID_ARGUMENT for the outcomes that are really faults of the call.
+grpc::Status OutcomeRpcStatus(PlanOutcome outcome, absl::string_view message);
+
+// True when `outcome` is reported as a gRPC error rather than in the enum.
+bool OutcomeIsRpcError(PlanOutcome outcome);
+
+// "OK", "INVALID_ARGUMENT", ... (the canonical code names, for logs and
+// metric labels).
+absl::string_view GrpcCodeName(grpc::StatusCode code);
+
+// "OK", "NO_PATH", ... (PlanOutcome without the OUTCOME_ prefix).
+absl::string_view ProtoOutcomeName(v1::PlanOutcome outcome);
+
+}  // namespace dpnav::server
+
+#endif  // DPNAV_SERVER_STATUS_MAPPING_H_
