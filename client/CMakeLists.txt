@@ -18,9 +18,14 @@ if(DPNAV_BUILD_SERVER)
   add_library(dpnav::client ALIAS dpnav_client)
 endif()
 
-# The dpnav CLI (owned by the io work); the server commands below are added
-# to its target from here.
+# The dpnav CLI (owned by the CLI work); its server commands (`dpnav --server
+# ADDR register|maps|plan|health`) live in cli_server/ and are added here.
 add_subdirectory(cli)
+if(DPNAV_BUILD_SERVER AND TARGET dpnav)
+  target_sources(dpnav PRIVATE cli_server/server_commands.cc cli_server/connection_flags.cc)
+  target_compile_definitions(dpnav PRIVATE DPNAV_CLI_WITH_SERVER=1)
+  target_link_libraries(dpnav PRIVATE dpnav_client)
+endif()
 
 if(DPNAV_BUILD_SERVER)
   add_subdirectory(loadtest)

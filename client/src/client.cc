@@ -106,6 +106,21 @@ absl::StatusOr<TlsOptions> TlsOptions::FromFiles(const std::string& root_ca_path
   return tls;
 }
 
+absl::StatusOr<v1::Planner> PlannerFromName(const std::string& name) {
+  if (name == "dp_plus") return v1::PLANNER_DP_PLUS;
+  if (name == "dp") return v1::PLANNER_DP;
+  if (name == "skeleton") return v1::PLANNER_SKELETON;
+  if (name == "visibility") return v1::PLANNER_VISIBILITY;
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown planner '", name, "' (expected dp_plus, dp, skeleton or visibility)"));
+}
+
+std::string OutcomeName(v1::PlanOutcome outcome) {
+  std::string name = v1::PlanOutcome_Name(outcome);
+  if (name.rfind("OUTCOME_", 0) == 0) name = name.substr(8);
+  return name.empty() ? absl::StrCat("OUTCOME_", static_cast<int>(outcome)) : name;
+}
+
 std::string ServiceConfigJson(const ClientOptions& options) {
   std::vector<std::string> names;
   for (const char* method : kIdempotentMethods) {

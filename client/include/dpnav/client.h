@@ -203,6 +203,12 @@ class Client {
 // without `image`, NOT_FOUND for a missing file.
 absl::StatusOr<v1::Map> ReadEncodedMapFile(const std::string& path);
 
+// "dp_plus", "dp", "skeleton", "visibility" (the names `dpnav plan-batch`
+// takes) to the API's enum; INVALID_ARGUMENT otherwise.
+absl::StatusOr<v1::Planner> PlannerFromName(const std::string& name);
+// "OK", "NO_PATH", ... (the names `dpnav plan-batch` prints).
+std::string OutcomeName(v1::PlanOutcome outcome);
+
 // The service config JSON the Client installs on its channels (exposed for
 // tests and for other gRPC clients that want the same policy).
 std::string ServiceConfigJson(const ClientOptions& options);

@@ -1,0 +1,53 @@
+#include "client/cli_server/connection_flags.h"
+
+#include <cstdlib>
+
+#include "absl/strings/str_cat.h"
+
+namespace dpnav::cli {
+
+std::vector<FlagSpec> ConnectionFlagSpecs() {
+  return {
+      {"tls-ca", "FILE", "PEM roots for the server's certificate (turns TLS on)"},
+      {"tls-cert", "FILE", "client certificate chain, PEM (mutual TLS)"},
+      {"tls-key", "FILE", "client private key, PEM (mutual TLS)"},
+      {"tls-server-name", "NAME", "name to check in the server's certificate"},
+      {"token", "TOKEN", "bearer token (default: $DPNAV_TOKEN)"},
+      {"deadline-ms", "MS", "deadline of each call (default 30000)"},
+  };
+}
+
+absl::StatusOr<ClientOptions> ConnectionOptions(const ParsedFlags& flags,
+                                                const std::string& target) {
+  ClientOptions options;
+  options.target = target;
+  if (target.empty()) return absl::InvalidArgumentError("empty server address");
+  const bool tls = flags.Has("tls-ca") || flags.Has("tls-cert") || flags.Has("tls-key") ||
+                   flags.Has("tls-server-name");
+  if (tls) {
+    auto t =
+        TlsOptions::FromFiles(flags.Get("tls-ca").value_or(""), flags.Get("tls-cert").value_or(""),
+                              flags.Get("tls-key").value_or(""));
+    if (!t.ok()) return t.status();
+    options.tls = *std::move(t);
+    options.tls.server_name_override = flags.Get("tls-server-name").value_or("");
+    if (options.tls.client_cert_pem.empty() != options.tls.client_key_pem.empty()) {
+      return absl::InvalidArgumentError("--tls-cert and --tls-key go together");
+    }
+  }
+  if (auto token = flags.Get("token")) {
+    options.bearer_token = *token;
+  } else if (const char* env = std::getenv("DPNAV_TOKEN"); env != nullptr) {
+    options.bearer_token = env;
+  }
+  auto deadline = flags.GetInt("deadline-ms", 30000);
+  if (!deadline.ok()) return deadline.status();
+  if (*deadline < 1 || *deadline > int64_t{86400} * 1000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--deadline-ms must be in [1, 86400000], got ", *deadline));
+  }
+  options.default_deadline = absl::Milliseconds(*deadline);
+  return options;
+}
+
+}  // namespace dpnav::cli
