@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -479,6 +480,66 @@ TEST(MapFormat, FromPath) {
   EXPECT_EQ(*MapFormatFromPath("x.yml"), MapFormat::kRosYaml);
   EXPECT_FALSE(MapFormatFromPath("x").ok());
   EXPECT_FALSE(MapFormatFromPath("x.pgm").ok());
+}
+
+// ---- Mutated inputs -------------------------------------------------------------
+
+// Random byte edits of valid inputs: every parser returns a value or an error
+// (run under ASan/UBSan to catch out-of-bounds reads); a result that parses
+// is always a valid map.
+TEST(MutatedInputs, ParsersNeverCrashAndOnlyReturnValidMaps) {
+  std::mt19937 rng(20260);
+  const std::string json =
+      R"({"name": "t", "width": 100, "height": 50, "obstacles": [{"min_x": 1, "min_y": 2,)"
+      R"( "max_x": 3, "max_y": 4}]})";
+  const std::string map = "type octile\nheight 3\nwidth 4\nmap\n.@..\n..T.\nS..G\n";
+  const std::string p5 = TinyP5();
+  const std::string p2 = "P2\n3 2\n255\n0 255 205\n255 255 0\n";
+  const std::string yaml = kTinyYaml;
+  auto mutate = [&](std::string s) {
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int e = 0; e < edits; ++e) {
+      const size_t pos = s.empty() ? 0 : rng() % s.size();
+      switch (rng() % 4) {
+        case 0:
+          if (!s.empty()) s[pos] = static_cast<char>(rng());
+          break;
+        case 1:
+          s.insert(s.begin() + pos, static_cast<char>("0123456789 \n-.e#[]{}\"P"[rng() % 22]));
+          break;
+        case 2:
+          if (!s.empty()) s.erase(pos, 1 + rng() % 3);
+          break;
+        case 3:
+          s.resize(pos);  // Truncate.
+          break;
+      }
+    }
+    return s;
+  };
+  int parsed = 0;
+  for (int it = 0; it < 3000; ++it) {
+    auto w = ParseRectWorldJson(mutate(json));
+    if (w.ok()) {
+      ++parsed;
+      EXPECT_TRUE(ValidateMap(Map(*w)).ok());
+    }
+    auto g = ParseMovingAiMap(mutate(map), "m");
+    if (g.ok()) {
+      ++parsed;
+      EXPECT_TRUE(ValidateMap(Map(*g)).ok());
+    }
+    for (const std::string* pgm : {&p5, &p2}) {
+      auto r = ParseRosMap(it % 2 ? mutate(yaml) : yaml, mutate(*pgm), {}, "r");
+      if (r.ok()) {
+        ++parsed;
+        EXPECT_TRUE(ValidateMap(Map(*r)).ok());
+      }
+    }
+  }
+  // Some mutations keep the input valid; most do not.
+  EXPECT_GT(parsed, 0);
+  EXPECT_LT(parsed, 4 * 3000);
 }
 
 // ---- Every shared map --------------------------------------------------------------
