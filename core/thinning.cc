@@ -111,14 +111,19 @@ class Thinner {
     }
   }
 
-  // The (pinch-masked) neighbourhood of padded pixel p.
+  // The (pinch-masked) neighbourhood of padded pixel p, unrolled.
   uint8_t Neighbourhood(size_t p) const {
     const uint8_t* c = &img_[p];
-    uint8_t idx = 0;
-    for (int k = 0; k < 8; ++k) idx |= static_cast<uint8_t>((c[off_[k]] & kFg) << k);
+    const uint8_t* up = c - stride_;
+    const uint8_t* dn = c + stride_;
+    const unsigned n = up[0], ne = up[1], e = c[1], se = dn[1], s = dn[0], sw = dn[-1], w = c[-1],
+                   nw = up[-1];
+    uint8_t idx =
+        static_cast<uint8_t>((n & kFg) | (ne & kFg) << 1 | (e & kFg) << 2 | (se & kFg) << 3 |
+                             (s & kFg) << 4 | (sw & kFg) << 5 | (w & kFg) << 6 | (nw & kFg) << 7);
     if (pinch_) {
-      const int orig = ((c[off_[0]] >> 1) & 1) | (((c[off_[2]] >> 1) & 1) << 1) |
-                       (((c[off_[4]] >> 1) & 1) << 2) | (((c[off_[6]] >> 1) & 1) << 3);
+      // Original 4-neighbours (kOrig is bit 1) as bits 0 N, 1 E, 2 S, 3 W.
+      const unsigned orig = (n & kOrig) >> 1 | (e & kOrig) | (s & kOrig) << 1 | (w & kOrig) << 2;
       idx &= tables_.pinch_keep[orig];
     }
     return idx;
@@ -144,50 +149,73 @@ class Thinner {
     }
   }
 
+  // A pixel that was evaluated and not deleted owes one evaluation less;
+  // it stays listed while it owes one.
+  void Evaluated(uint32_t p, std::vector<uint32_t>* next) {
+    uint8_t& b = img_[p];
+    const int pend = Pending(b) - 1;
+    SetPending(&b, pend > 0 ? pend : 0);
+    if (pend > 0 && !(b & kQueued)) {
+      b |= kQueued;
+      next->push_back(p);
+    }
+  }
+
+  // Deletes the marked pixels that are still 8-simple, in order.
+  void DeleteMarked(const std::vector<uint32_t>& marked, std::vector<uint32_t>* next,
+                    ThinningStats* stats) {
+    for (uint32_t p : marked) {
+      if (!(Lut(p) & kSimple)) {  // Topology guard.
+        Evaluated(p, next);
+        continue;
+      }
+      img_[p] &= static_cast<uint8_t>(~kFg);
+      ++stats->pixels_deleted;
+      Touch(p, next);
+    }
+    for (uint32_t q : *next) img_[q] &= static_cast<uint8_t>(~kQueued);
+  }
+
   bool RunZhangSuen(ThinningStats* stats, const StopCondition& stop) {
     std::vector<uint32_t> cur, next, marked;
-    // First pass: every foreground pixel with a background neighbour.
+    // Sub-iteration 1 scans the whole image (interior pixels are never
+    // marked); every border pixel it keeps is evaluated once more.
     for (int j = 1; j <= h_; ++j) {
+      const size_t row = static_cast<size_t>(j) * stride_;
       for (int i = 1; i <= w_; ++i) {
-        const size_t p = static_cast<size_t>(j) * stride_ + i;
+        const size_t p = row + i;
         if (!(img_[p] & kFg)) continue;
-        if (Neighbourhood(p) != 0xFF) {
-          SetPending(&img_[p], 2);
-          cur.push_back(static_cast<uint32_t>(p));
+        const uint8_t idx = Neighbourhood(p);
+        if (idx == 0xFF) continue;
+        ++stats->pixels_visited;
+        SetPending(&img_[p], 2);
+        if (tables_.lut[idx] & kZs1) {
+          marked.push_back(static_cast<uint32_t>(p));
+        } else {
+          Evaluated(static_cast<uint32_t>(p), &next);
         }
       }
     }
-    int sub = 0;
+    DeleteMarked(marked, &next, stats);
+    cur.swap(next);
+    int sub = 1;
     while (!cur.empty()) {
       if (stop.ShouldStop()) return false;
       const uint8_t bit = (sub % 2 == 0) ? kZs1 : kZs2;
       marked.clear();
+      next.clear();
       // Parallel marking: every test sees the image as it was when the
       // sub-iteration began.
       for (uint32_t p : cur) {
         if (!(img_[p] & kFg)) continue;
-        if (Lut(p) & bit) marked.push_back(p);
-      }
-      stats->pixels_visited += cur.size();
-      next.clear();
-      for (uint32_t p : marked) {
-        if (!(Lut(p) & kSimple)) continue;  // Topology guard.
-        img_[p] &= static_cast<uint8_t>(~kFg);
-        ++stats->pixels_deleted;
-        Touch(p, &next);
-      }
-      // Unchanged pixels owe one evaluation less.
-      for (uint32_t p : cur) {
-        uint8_t& b = img_[p];
-        if (!(b & kFg) || (b & kQueued)) continue;
-        const int pend = Pending(b) - 1;
-        SetPending(&b, pend > 0 ? pend : 0);
-        if (pend > 0) {
-          b |= kQueued;
-          next.push_back(p);
+        ++stats->pixels_visited;
+        if (Lut(p) & bit) {
+          marked.push_back(p);
+        } else {
+          Evaluated(p, &next);
         }
       }
-      for (uint32_t q : next) img_[q] &= static_cast<uint8_t>(~kQueued);
+      DeleteMarked(marked, &next, stats);
       cur.swap(next);
       ++sub;
     }
