@@ -127,6 +127,122 @@ void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uin
   }
 }
 
+// The visible, tangent pairs of grid nodes. Each grid node has exactly one
+// tangent quadrant k, and internal::Taut allows a pair (a below b, or left of
+// it in the same row) only in these cases (u = b - a):
+//   dx < 0 < dy: k_a and k_b in {0, 2};   dx > 0, dy > 0: both in {1, 3};
+//   dx = 0 < dy: k_a in {0, 1}, k_b in {2, 3};
+//   dy = 0 < dx: k_a in {0, 3}, k_b in {1, 2}.
+// So the candidates are enumerated from row and column lists instead of
+// testing all n^2 / 2 pairs. Most candidates are blocked, and the cell that
+// blocked one often blocks the next (neighbours in a row), so a few recent
+// blockers are tried (an exact integer test) before walking a segment.
+template <typename AddPair>
+absl::Status GridPairs(const internal::PaddedGrid& grid,
+                       const std::vector<std::pair<int, int>>& lattice,
+                       const std::vector<uint8_t>& quads, const StopCondition& stop,
+                       AddPair&& add_pair) {
+  const uint32_t n = static_cast<uint32_t>(lattice.size());
+  const int rows = grid.height() + 1, cols = grid.width() + 1;
+  std::vector<int> kind(n);
+  for (uint32_t v = 0; v < n; ++v) kind[v] = __builtin_ctz(quads[v]);
+  // Nodes are in row-major order (y, then x). Per family (k & 1): node ids
+  // and row offsets; all nodes: row offsets; columns: ids sorted by (x, y).
+  std::vector<uint32_t> fam[2];
+  std::vector<uint32_t> fam_row[2];
+  std::vector<uint32_t> row_start(rows + 1, 0);
+  for (int f = 0; f < 2; ++f) fam_row[f].assign(rows + 1, 0);
+  std::vector<uint32_t> col_start(cols + 1, 0);
+  for (uint32_t v = 0; v < n; ++v) {
+    const int f = kind[v] & 1;
+    fam[f].push_back(v);
+    ++fam_row[f][lattice[v].second + 1];
+    ++row_start[lattice[v].second + 1];
+    ++col_start[lattice[v].first + 1];
+  }
+  for (int y = 0; y < rows; ++y) {
+    row_start[y + 1] += row_start[y];
+    for (int f = 0; f < 2; ++f) fam_row[f][y + 1] += fam_row[f][y];
+  }
+  for (int x = 0; x < cols; ++x) col_start[x + 1] += col_start[x];
+  std::vector<uint32_t> col(n), col_pos(n);
+  {
+    std::vector<uint32_t> fill(col_start.begin(), col_start.end() - 1);
+    for (uint32_t v = 0; v < n; ++v) {
+      const uint32_t at = fill[lattice[v].first]++;
+      col[at] = v;
+      col_pos[v] = at;
+    }
+  }
+
+  constexpr int kBlockers = 4;
+  std::pair<int, int> blockers[kBlockers];
+  int num_blockers = 0;
+  int xa = 0, ya = 0;
+  uint32_t a = 0;
+  auto try_pair = [&](uint32_t b) -> absl::Status {
+    const auto [xb, yb] = lattice[b];
+    for (int k = 0; k < num_blockers; ++k) {
+      if (internal::SegmentCrossesCell(xa, ya, xb, yb, blockers[k].first, blockers[k].second)) {
+        std::rotate(blockers, blockers + k, blockers + k + 1);  // Move to front.
+        return absl::OkStatus();
+      }
+    }
+    std::pair<int, int> blocker{std::numeric_limits<int>::min(), 0};
+    if (grid.OpenSegmentFree(xa, ya, xb, yb, &blocker)) return add_pair(a, b);
+    if (blocker.first != std::numeric_limits<int>::min()) {
+      num_blockers = std::min(num_blockers + 1, kBlockers);
+      std::rotate(blockers, blockers + num_blockers - 1, blockers + num_blockers);
+      blockers[0] = blocker;
+    }
+    return absl::OkStatus();
+  };
+
+  for (a = 0; a < n; ++a) {
+    if (StopReason why = stop.Check(); why != StopReason::kNone) return StopStatus(why);
+    xa = lattice[a].first;
+    ya = lattice[a].second;
+    const int ka = kind[a];
+    const int f = ka & 1;
+    num_blockers = 0;
+    // Diagonal pairs: rows above, left of a (family 0) or right of it (family 1).
+    const std::vector<uint32_t>& ids = fam[f];
+    for (int y = ya + 1; y < rows; ++y) {
+      const uint32_t lo = fam_row[f][y], hi = fam_row[f][y + 1];
+      if (f == 0) {
+        for (uint32_t k = lo; k < hi && lattice[ids[k]].first < xa; ++k) {
+          if (absl::Status s = try_pair(ids[k]); !s.ok()) return s;
+        }
+      } else {
+        const uint32_t* first =
+            std::upper_bound(ids.data() + lo, ids.data() + hi, xa,
+                             [&](int x, uint32_t v) { return x < lattice[v].first; });
+        for (const uint32_t* it = first; it != ids.data() + hi; ++it) {
+          if (absl::Status s = try_pair(*it); !s.ok()) return s;
+        }
+      }
+    }
+    // The same row, to the right.
+    if (ka == 0 || ka == 3) {
+      num_blockers = 0;
+      for (uint32_t b = a + 1; b < row_start[ya + 1]; ++b) {
+        if (kind[b] != 1 && kind[b] != 2) continue;
+        if (absl::Status s = try_pair(b); !s.ok()) return s;
+      }
+    }
+    // The same column, above.
+    if (ka == 0 || ka == 1) {
+      num_blockers = 0;
+      for (uint32_t k = col_pos[a] + 1; k < col_start[xa + 1]; ++k) {
+        const uint32_t b = col[k];
+        if (kind[b] != 2 && kind[b] != 3) continue;
+        if (absl::Status s = try_pair(b); !s.ok()) return s;
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<VisibilityGraph> VisibilityGraph::Build(const Map& map,
@@ -166,28 +282,27 @@ absl::StatusOr<VisibilityGraph> VisibilityGraph::Build(const Map& map,
   // Candidate pairs: tangent at both ends (cheap sign tests) before the
   // visibility test.
   std::vector<std::pair<uint32_t, uint32_t>> pairs;
-  for (uint32_t a = 0; a < n; ++a) {
+  auto add_pair = [&](uint32_t a, uint32_t b) -> absl::Status {
+    if (2 * (pairs.size() + 1) > kMaxEdges) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("visibility graph: more than ", kMaxEdges / 2, " edges (", n, " nodes)"));
+    }
+    pairs.emplace_back(a, b);
+    return absl::OkStatus();
+  };
+  if (grid != nullptr) {
+    if (absl::Status s = GridPairs(*padded, lattice, g.quadrants_, stop, add_pair); !s.ok()) {
+      return s;
+    }
+  }
+  for (uint32_t a = 0; a < n && grid == nullptr; ++a) {
     if (StopReason why = stop.Check(); why != StopReason::kNone) return StopStatus(why);
     const uint8_t qa = g.quadrants_[a];
     for (uint32_t b = a + 1; b < n; ++b) {
-      bool visible;
-      if (grid != nullptr) {
-        const int dx = lattice[b].first - lattice[a].first;
-        const int dy = lattice[b].second - lattice[a].second;
-        if (!Taut(qa, dx, dy) || !Taut(g.quadrants_[b], -dx, -dy)) continue;
-        visible = padded->SegmentFree(lattice[a].first, lattice[a].second, lattice[b].first,
-                                      lattice[b].second);
-      } else {
-        const Vec2 u = g.nodes_[b] - g.nodes_[a];
-        if (!Taut(qa, u) || !Taut(g.quadrants_[b], -u)) continue;
-        visible = checker.SegmentFree(g.nodes_[a], g.nodes_[b]);
-      }
-      if (!visible) continue;
-      if (2 * (pairs.size() + 1) > kMaxEdges) {
-        return absl::ResourceExhaustedError(
-            absl::StrCat("visibility graph: more than ", kMaxEdges / 2, " edges (", n, " nodes)"));
-      }
-      pairs.emplace_back(a, b);
+      const Vec2 u = g.nodes_[b] - g.nodes_[a];
+      if (!Taut(qa, u) || !Taut(g.quadrants_[b], -u)) continue;
+      if (!checker.SegmentFree(g.nodes_[a], g.nodes_[b])) continue;
+      if (absl::Status s = add_pair(a, b); !s.ok()) return s;
     }
   }
 

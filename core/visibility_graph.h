@@ -28,7 +28,7 @@ class VisibilityGraph {
   // grid vertices with exactly one of their four cells blocked. Edges: pairs
   // of mutually visible nodes that are tangent at both ends. RESOURCE_EXHAUSTED
   // beyond kMaxNodes / kMaxEdges; DEADLINE_EXCEEDED / CANCELLED from `stop`.
-  static constexpr size_t kMaxNodes = 40000;
+  static constexpr size_t kMaxNodes = 30000;
   static constexpr size_t kMaxEdges = size_t{1} << 25;  // Directed.
   static absl::StatusOr<VisibilityGraph> Build(const Map& map, const CollisionChecker& checker,
                                                const StopCondition& stop = {});

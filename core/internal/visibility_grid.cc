@@ -47,8 +47,8 @@ bool PaddedGrid::AxisRunFree(int x0, int y0, int x1, int y1) const {
   return true;
 }
 
-bool PaddedGrid::SegmentFree(int x0, int y0, int x1, int y1) const {
-  if (!VertexFree(x0, y0) || !VertexFree(x1, y1)) return false;
+bool PaddedGrid::OpenSegmentFree(int x0, int y0, int x1, int y1,
+                                 std::pair<int, int>* blocker) const {
   const int dx = x1 - x0, dy = y1 - y0;
   if (dx == 0 && dy == 0) return true;
   if (dx == 0 || dy == 0) return AxisRunFree(x0, y0, x1, y1);
@@ -59,20 +59,32 @@ bool PaddedGrid::SegmentFree(int x0, int y0, int x1, int y1) const {
   const int g = std::gcd(adx, ady);
   const int a = adx / g, b = ady / g;
   const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
-  // Cell column of offset c from lattice x X: X + c going right, X - 1 - c left.
+  const ptrdiff_t step_x = sx, step_y = sy * static_cast<ptrdiff_t>(stride_);
+  const uint8_t* base = cells_.data();
   for (int k = 0; k < g; ++k) {
     const int X = x0 + k * sx * a, Y = y0 + k * sy * b;
     if (k > 0 && !VertexFree(X, Y)) return false;
-    const int cx_base = sx > 0 ? X : X - 1, cy_base = sy > 0 ? Y : Y - 1;
-    int cx = 0, cy = 0;
-    while (true) {
-      if (Blocked(cx_base + sx * cx, cy_base + sy * cy)) return false;
-      if (cx == a - 1 && cy == b - 1) break;
-      // Next line crossed: x = cx + 1 at t = (cx + 1) / a, y = cy + 1 at (cy + 1) / b.
-      if (static_cast<int64_t>(cx + 1) * b < static_cast<int64_t>(cy + 1) * a) {
-        ++cx;
+    // The first cell: right/up of (X, Y) going right/up, left/down otherwise.
+    const int cx = sx > 0 ? X : X - 1, cy = sy > 0 ? Y : Y - 1;
+    const uint8_t* p = base + static_cast<size_t>(cy + 1) * stride_ + static_cast<size_t>(cx + 1);
+    // err = (i + 1) * b - (j + 1) * a after i steps in x and j in y: the
+    // next line crossed is vertical when err < 0 (never 0 before the end).
+    int64_t err = static_cast<int64_t>(b) - a;
+    for (int left = a + b - 1;;) {
+      if (*p) {
+        if (blocker != nullptr) {
+          const size_t off = static_cast<size_t>(p - base);
+          *blocker = {static_cast<int>(off % stride_) - 1, static_cast<int>(off / stride_) - 1};
+        }
+        return false;
+      }
+      if (--left == 0) break;
+      if (err < 0) {
+        p += step_x;
+        err += b;
       } else {
-        ++cy;
+        p += step_y;
+        err -= a;
       }
     }
   }

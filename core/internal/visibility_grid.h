@@ -10,7 +10,9 @@
 #ifndef DPNAV_CORE_INTERNAL_VISIBILITY_GRID_H_
 #define DPNAV_CORE_INTERNAL_VISIBILITY_GRID_H_
 
+#include <algorithm>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/map.h"
@@ -38,7 +40,13 @@ class PaddedGrid {
   bool VertexFree(int i, int j) const;
   // The closed segment between vertices (x0, y0) and (x1, y1), both within
   // [0, width] x [0, height], is free.
-  bool SegmentFree(int x0, int y0, int x1, int y1) const;
+  bool SegmentFree(int x0, int y0, int x1, int y1) const {
+    return VertexFree(x0, y0) && VertexFree(x1, y1) && OpenSegmentFree(x0, y0, x1, y1, nullptr);
+  }
+  // The same without testing the end points (the caller knows them free).
+  // When it fails in a blocked cell's interior and `blocker` is given,
+  // *blocker is that cell; otherwise *blocker is left unchanged.
+  bool OpenSegmentFree(int x0, int y0, int x1, int y1, std::pair<int, int>* blocker) const;
 
  private:
   bool AxisRunFree(int x0, int y0, int x1, int y1) const;
@@ -48,6 +56,24 @@ class PaddedGrid {
   size_t stride_ = 0;
   std::vector<uint8_t> cells_;  // (width + 2) x (height + 2), 1 = blocked.
 };
+
+// The segment between lattice points (x0, y0) and (x1, y1) passes through
+// the open interior of cell (ci, cj). Exact (integer arithmetic).
+inline bool SegmentCrossesCell(int x0, int y0, int x1, int y1, int ci, int cj) {
+  if (std::max(x0, x1) <= ci || std::min(x0, x1) >= ci + 1 || std::max(y0, y1) <= cj ||
+      std::min(y0, y1) >= cj + 1) {
+    return false;
+  }
+  const int64_t dx = x1 - x0, dy = y1 - y0;
+  bool pos = false, neg = false;
+  for (int k = 0; k < 4; ++k) {
+    const int64_t cx = ci + (k == 1 || k == 2), cy = cj + (k >= 2);
+    const int64_t o = dx * (cy - y0) - dy * (cx - x0);
+    pos = pos || o > 0;
+    neg = neg || o < 0;
+  }
+  return pos && neg;
+}
 
 }  // namespace dpnav::internal
 
