@@ -372,5 +372,48 @@ TEST(SharedData, PaperWorldFirstQueriesWithVisibility) {
   }
 }
 
+// The reference optima in ../shared were computed with map_server's cell
+// rules in ROS's frame and with cell centres on MovingAI maps: the exact
+// visibility planner matching them checks the readers' conventions end to end.
+TEST(SharedData, RosAndMovingAiMapsMatchTheReferenceOptima) {
+  DPNAV_REQUIRE_SHARED(shared);
+  const struct {
+    std::string map, scen, optima;  // optima: "" = the .scen's last column.
+    size_t limit;
+  } cases[] = {
+      {"maps/ros/depot.yaml", "maps/ros/depot.scen", "", 50},
+      {"maps/ros/warehouse.yaml", "maps/ros/warehouse.scen", "", 50},
+      {"maps/ros/aws_small_warehouse_002/map.yaml", "maps/ros/aws_small_warehouse_002/map.scen", "",
+       50},
+      {"maps/movingai/den520d.map", "maps/movingai/den520d-random-1.scen",
+       "maps/movingai/den520d-random-1.scen.optimal.csv", 50},
+      {"maps/movingai/maze-128-128-2.map", "maps/movingai/maze-128-128-2-even-1.scen",
+       "maps/movingai/maze-128-128-2-even-1.scen.optimal.csv", 50},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.map);
+    if (!fs::exists(shared + "/" + c.map)) continue;
+    const CliRun r = PlanBatch({"--map", shared + "/" + c.map, "--scen", shared + "/" + c.scen,
+                                "--planner", "visibility", "--limit", std::to_string(c.limit)});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    ASSERT_EQ(r.out_lines.size(), c.limit);
+    std::vector<double> optima;
+    std::ifstream in(shared + "/" + (c.optima.empty() ? c.scen : c.optima));
+    std::string line;
+    std::getline(in, line);  // "version 1" or the CSV header.
+    while (optima.size() < c.limit && std::getline(in, line)) {
+      std::vector<std::string> f =
+          absl::StrSplit(line, absl::ByAnyChar(c.optima.empty() ? " \t" : ","), absl::SkipEmpty());
+      optima.push_back(std::stod(f.back()));
+    }
+    ASSERT_EQ(optima.size(), c.limit);
+    for (size_t k = 0; k < c.limit; ++k) {
+      ASSERT_EQ(r.out_lines[k].at("status"), "OK") << r.out_lines[k].dump();
+      EXPECT_NEAR(r.out_lines[k].at("length").get<double>(), optima[k], 1e-5 * (1 + optima[k]))
+          << "query " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dpnav
