@@ -288,7 +288,7 @@ absl::StatusOr<std::string> RenderSvg(const RenderInput& input, const RenderOpti
     const size_t n = input.iterations.size();
     for (size_t k = 0; k < n; ++k) {
       // Older iterations fade out; the latest is the most visible.
-      const double opacity = 0.15 + 0.55 * (n == 1 ? 1.0 : static_cast<double>(k) / (n - 1));
+      const double opacity = 0.2 + 0.6 * (n == 1 ? 1.0 : static_cast<double>(k) / (n - 1));
       AppendPolyline(
           input.iterations[k], frame, "iteration",
           absl::StrCat(" data-iteration=\"", k + 1, "\" stroke-opacity=\"", Num(opacity), "\""),
@@ -298,10 +298,13 @@ absl::StatusOr<std::string> RenderSvg(const RenderInput& input, const RenderOpti
   }
   for (size_t k = 0; k < input.paths.size(); ++k) {
     const RenderPath& path = input.paths[k];
-    std::string extra = absl::StrCat(" data-label=\"", XmlEscape(path.label),
-                                     "\" fill=\"none\" stroke=\"", XmlEscape(colors[k]),
-                                     "\" stroke-width=\"2.5\" stroke-linejoin=\"round\" "
-                                     "stroke-linecap=\"round\"");
+    // Earlier paths are drawn wider, so a later one lying on top of them
+    // (a refined path over its initial one) leaves them visible as an outline.
+    const size_t n = input.paths.size();
+    const double width = 2.0 + 2.5 * (n == 1 ? 0.0 : static_cast<double>(n - 1 - k) / (n - 1));
+    std::string extra = absl::StrCat(
+        " data-label=\"", XmlEscape(path.label), "\" fill=\"none\" stroke=\"", XmlEscape(colors[k]),
+        "\" stroke-width=\"", Num(width), "\" stroke-linejoin=\"round\" stroke-linecap=\"round\"");
     if (path.dashed) absl::StrAppend(&extra, " stroke-dasharray=\"7 4\"");
     AppendPolyline(path.points, frame, "path", extra, &out);
   }

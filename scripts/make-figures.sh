@@ -80,8 +80,8 @@ render paper-fig3d-skeleton "Fig. 3(d): the final skeleton and the skeleton grap
   --map "$PAPER_WORLD" --raster-resolution "$THIN_RES" --thinning final
 render paper-fig4-initial-path "Fig. 4: the initial path, Dijkstra on the skeleton graph (default raster)" \
   --map "$PAPER_WORLD" --scen "$PAPER_SCEN" --id "$PAPER_ID" --planner skeleton
-render paper-fig7-improvement "Fig. 7: the path improved by DP (iterations fading in), dpnav's dp_plus, and the exact shortest path (visibility graph)" \
-  --map "$PAPER_WORLD" --scen "$PAPER_SCEN" --id "$PAPER_ID" --planner dp,dp_plus,visibility \
+render paper-fig7-improvement "Fig. 7: the initial path improved by the paper's DP (iterations fading in), dpnav's dp_plus, and the exact shortest path (visibility graph) underneath" \
+  --map "$PAPER_WORLD" --scen "$PAPER_SCEN" --id "$PAPER_ID" --planner visibility,dp,dp_plus \
   --iterations
 
 # The ROS warehouse (nav2_bringup, 1006 x 1674 cells of 3 cm; metres, y up).
@@ -89,9 +89,9 @@ render warehouse-thinning-20 "ROS warehouse: the free space after 20 Zhang-Suen 
   --map "$WAREHOUSE" --thinning 20 --no-skeleton
 render warehouse-skeleton "ROS warehouse: the skeleton graph" \
   --map "$WAREHOUSE"
-render warehouse-improvement "ROS warehouse: initial path, DP iterations, dp, dp_plus and the exact shortest path" \
+render warehouse-improvement "ROS warehouse: the initial path, the DP iterations, dp, dp_plus and the exact shortest path underneath" \
   --map "$WAREHOUSE" --scen "$WAREHOUSE_SCEN" --id "$WAREHOUSE_ID" --no-vertices \
-  --planner dp,dp_plus,visibility --iterations
+  --planner visibility,dp,dp_plus --iterations
 
 python3 scripts/figures_index.py "$INDEX" "$OUT/README.md" --max-bytes "$MAX_BYTES"
 rm -f "$INDEX"

@@ -373,28 +373,26 @@ TEST(RenderSvgTest, IterationsFadeInOrderAndRastersAreDrawn) {
   EXPECT_TRUE(AnyTextContains(doc, "DP iterations: 3"));
 }
 
-TEST(RenderSvgTest, SkeletonArcsAndVerticesAreDrawn) {
-  Map map = SmallWorld();
-  SkeletonGraph skeleton;
-  skeleton.vertices_ = {Vec2(5, 45), Vec2(30, 45), Vec2(60, 40), Vec2(95, 10)};
-  skeleton.arcs_ = {{0, 1, {Vec2(5, 45), Vec2(30, 45)}, 25},
-                    {1, 2, {Vec2(30, 45), Vec2(45, 42), Vec2(60, 40)}, 30},
-                    {2, 3, {Vec2(60, 40), Vec2(95, 10)}, 46}};
-  RenderInput input;
-  input.map = &map;
-  input.skeleton = &skeleton;
+TEST(RenderSvgTest, SkeletonOfAPreparedMapIsDrawn) {
+  auto prepared = PreparedMap::Create(SmallWorld(), PrepareOptions{});
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  const SkeletonGraph& skeleton = (*prepared)->skeleton();
+  ASSERT_GT(skeleton.num_arcs(), 0u);
+  RenderInput input = RenderInputFor(**prepared);
   RenderOptions options;
-  options.size_px = 100;  // 1 px per world unit.
   Document doc = RenderAndParse(input, options);
   ASSERT_TRUE(doc.ok);
-  EXPECT_EQ(doc.WithClass("skeleton-vertex").size(), 4u);
+  EXPECT_EQ(doc.WithClass("skeleton-vertex").size(), skeleton.num_vertices());
   std::vector<const Element*> arcs = doc.WithClass("skeleton-arcs");
   ASSERT_EQ(arcs.size(), 1u);
   // One subpath per arc, with every polyline point.
+  size_t points = 0;
+  for (const SkeletonGraph::Arc& arc : skeleton.arcs()) points += arc.polyline.size();
   const std::string& d = arcs[0]->attrs.at("d");
-  EXPECT_EQ(std::count(d.begin(), d.end(), 'M'), 3);
-  EXPECT_EQ(std::count(d.begin(), d.end(), ','), 2 + 3 + 2);
-  EXPECT_TRUE(AnyTextContains(doc, "skeleton graph: 4 vertices, 3 arcs"));
+  EXPECT_EQ(static_cast<size_t>(std::count(d.begin(), d.end(), 'M')), skeleton.num_arcs());
+  EXPECT_EQ(static_cast<size_t>(std::count(d.begin(), d.end(), ',')), points);
+  EXPECT_TRUE(AnyTextContains(doc, absl::StrFormat("skeleton graph: %d vertices, %d arcs",
+                                                   skeleton.num_vertices(), skeleton.num_arcs())));
 
   options.draw_skeleton_vertices = false;
   Document no_vertices = RenderAndParse(input, options);
@@ -597,6 +595,54 @@ TEST(DpIterationsTest, EachStepIsRefineDpWithThatManyIterations) {
   ASSERT_FALSE(few->empty());
   EXPECT_EQ(few->back(), full);
   EXPECT_EQ(internal::DpIterations(initial, checker, dp, 0).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(PlanPicturePathsTest, SkeletonPathFirstThenPlannersAndTheirIterations) {
+  auto prepared = PreparedMap::Create(SmallWorld(), PrepareOptions{});
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  internal::PictureRequest req;
+  req.start = Vec2(5, 45);
+  req.goal = Vec2(95, 5);
+  req.planners = {PlannerKind::kVisibility, PlannerKind::kDp, PlannerKind::kDpPlus};
+  req.iterations = true;
+  auto pics = internal::PlanPicturePaths(**prepared, req);
+  ASSERT_TRUE(pics.ok()) << pics.status();
+  ASSERT_EQ(pics->paths.size(), 4u);
+  EXPECT_TRUE(pics->paths[0].dashed);
+  EXPECT_EQ(pics->paths[1].label, "visibility");
+  EXPECT_EQ(pics->paths[2].label, "dp");
+  EXPECT_EQ(pics->paths[3].label, "dp_plus");
+  const CollisionChecker& checker = (*prepared)->checker();
+  for (const RenderPath& p : pics->paths) {
+    EXPECT_TRUE(checker.PathFree(p.points)) << p.label;
+    EXPECT_EQ(p.points.front(), req.start);
+    EXPECT_EQ(p.points.back(), req.goal);
+  }
+  const double initial = PathLength(pics->paths[0].points);
+  const double optimal = PathLength(pics->paths[1].points);
+  EXPECT_LE(PathLength(pics->paths[2].points), initial);
+  EXPECT_GE(PathLength(pics->paths[2].points), optimal - 1e-9);
+  EXPECT_GE(PathLength(pics->paths[3].points), optimal - 1e-9);
+  // The iterations run from the skeleton path to the dp planner's path.
+  if (PathLength(pics->paths[2].points) < initial) {
+    ASSERT_FALSE(pics->iterations.empty());
+    EXPECT_EQ(pics->iterations.back(), pics->paths[2].points);
+  }
+  EXPECT_EQ(pics->results.size(), 4u);
+
+  // A failed query is a note, not an error.
+  req.start = Vec2(15, 20);  // Inside obstacle 0.
+  auto failed = internal::PlanPicturePaths(**prepared, req);
+  ASSERT_TRUE(failed.ok()) << failed.status();
+  EXPECT_TRUE(failed->paths.empty());
+  EXPECT_TRUE(failed->iterations.empty());
+  ASSERT_FALSE(failed->notes.empty());
+  EXPECT_NE(failed->notes[0].find("START_OCCUPIED"), std::string::npos) << failed->notes[0];
+  // Bad DP options are an error.
+  req.start = Vec2(5, 45);
+  req.dp.window = 99;
+  EXPECT_EQ(internal::PlanPicturePaths(**prepared, req).status().code(),
             absl::StatusCode::kInvalidArgument);
 }
 
