@@ -93,9 +93,10 @@ VOLUME ["/var/lib/dpnav/maps"]
 EXPOSE 50051 9090
 
 # grpc.health.v1 through the CLI; NOT_SERVING (exit != 0) until the store is
-# read and again while draining on SIGTERM.
+# read and again while draining on SIGTERM. The call's own deadline stays
+# below --timeout so a stuck server fails the check cleanly.
 HEALTHCHECK --interval=10s --timeout=5s --start-period=30s --retries=3 \
-  CMD dpnav --server "127.0.0.1:${DPNAV_PORT}" health || exit 1
+  CMD dpnav --server "127.0.0.1:${DPNAV_PORT}" --deadline-ms 3000 health || exit 1
 
 # Exec form: the server is PID 1 and gets SIGTERM itself (graceful drain).
 STOPSIGNAL SIGTERM

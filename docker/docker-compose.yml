@@ -70,7 +70,7 @@ services:
       - |
         out=$$(mktemp -d)
         i=0
-        until dpnav --server "$$LOADTEST_TARGET" health >/dev/null 2>&1; do
+        until dpnav --server "$$LOADTEST_TARGET" --deadline-ms 2000 health >/dev/null 2>&1; do
           i=$$((i + 1))
           if [ "$$i" -ge 60 ]; then echo "loadtest: planners not SERVING after 60 s" >&2; exit 1; fi
           sleep 1
