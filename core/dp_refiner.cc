@@ -1,10 +1,6 @@
 // RefineDp: the paper's eq. (5) over W x W candidate grids, as written.
-// RefineDpPlus: (1) the skeleton path is pulled taut in its homotopy class by
-// hull wrapping around the obstacle corners inside each via-point triangle
-// (no collision tests needed: the hull chain is free by construction; the
-// result is verified once at the end); (2) the paper's DP, with candidates
-// extended by nearby obstacle corners, lets via points jump to the other side
-// of an obstacle when that is shorter; (3) pulled taut again.
+// RefineDpPlus: internal/dp_plus.cc (taut pull, then a corner search that
+// may move the path to the other side of obstacles).
 #include "core/dp_refiner.h"
 
 #include <algorithm>
@@ -13,6 +9,7 @@
 #include <numeric>
 #include <vector>
 
+#include "core/internal/dp_plus.h"
 #include "core/internal/dp_taut.h"
 
 namespace dpnav {
@@ -178,49 +175,23 @@ PlanOutcome RefineDp(const Polyline& initial, const CollisionChecker& checker,
 PlanOutcome RefineDpPlus(const Polyline& initial, const CollisionChecker& checker,
                          const DpOptions& options, const StopCondition& stop, Polyline* out,
                          PlanCounters* counters) {
+  if (internal::ObstacleView(checker).supported()) {
+    return internal::RefinePlus(initial, checker, options, internal::DpPlusTuning(), stop, out,
+                                counters);
+  }
+  // A map kind without corner access: the paper's DP, coarse to fine.
   Polyline path = Dedup(initial);
-  *out = path;
   CountingChecker counting(checker, counters);
-  if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
-  if (path.size() <= 2) return PlanOutcome::kOk;
-
-  internal::ObstacleView view(checker);
-  if (!view.supported()) {
-    // Unknown map kind: the paper's DP, coarse to fine.
-    PlanOutcome o = PlanOutcome::kOk;
-    const int window = std::max(3, options.window | 1);
-    for (double c = options.cell_size * 8; c >= options.cell_size * 0.99 && o == PlanOutcome::kOk;
-         c /= 2) {
-      o = IterateGridDp(WindowOffsets(window, c), options.max_iterations, options.tolerance, stop,
-                        &counting, &path, counters);
-    }
-    *out = Dedup(path);
-    return o;
+  PlanOutcome o = PlanOutcome::kOk;
+  if (StopReason why = stop.Check(); why != StopReason::kNone) o = FromStop(why);
+  const int window = std::max(3, options.window | 1);
+  for (double c = options.cell_size * 8; c >= options.cell_size * 0.99 && o == PlanOutcome::kOk;
+       c /= 2) {
+    o = IterateGridDp(WindowOffsets(window, c), std::max(1, options.max_iterations),
+                      options.tolerance, stop, &counting, &path, counters);
   }
-
-  Box region{path[0], path[0]};
-  for (const Vec2& p : path) {
-    region.min = region.min.cwiseMin(p);
-    region.max = region.max.cwiseMax(p);
-  }
-  view.Focus(region);
-
-  internal::TautStats stats;
-  Polyline taut = path;
-  internal::PullTaut(view, checker, /*checked=*/false, 1000, &taut, &stats);
-  counting.Add(taut.size() > 1 ? taut.size() - 1 : 1);
-  if (!checker.PathFree(taut) || !(PathLength(taut) <= PathLength(path))) {
-    taut = path;
-    internal::PullTaut(view, checker, /*checked=*/true, 1000, &taut, &stats);
-  }
-  counting.Add(stats.collision_checks);
-  if (counters != nullptr) counters->dp_iterations += static_cast<uint64_t>(stats.passes);
-  if (StopReason why = stop.Check(); why != StopReason::kNone) {
-    *out = Dedup(taut);
-    return FromStop(why);
-  }
-  *out = Dedup(taut);
-  return PlanOutcome::kOk;
+  *out = Dedup(path);
+  return o;
 }
 
 }  // namespace dpnav

@@ -58,12 +58,69 @@ void AddCorners(double x0, double y0, double x1, double y1, const Tri& t, const 
   }
 }
 
+double SegDist2(const Vec2& q, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double l2 = d.squaredNorm();
+  double t = l2 > 0 ? (q - a).dot(d) / l2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return (a + t * d - q).squaredNorm();
+}
+
+bool NearPath(const Vec2& q, const Polyline& path, double r2) {
+  for (size_t k = 1; k < path.size(); ++k) {
+    if (SegDist2(q, path[k - 1], path[k]) <= r2) return true;
+  }
+  return path.size() == 1 && (q - path[0]).squaredNorm() <= r2;
+}
+
+// The x-interval of the horizontal line at height y within distance r of the
+// segment a-b (the capsule is convex, so this is one interval). False when
+// the line misses it.
+bool CapsuleRow(const Vec2& a, const Vec2& b, double r, double y, double* lo, double* hi) {
+  double l = INFINITY, h = -INFINITY;
+  for (const Vec2& e : {a, b}) {
+    const double dy = y - e.y();
+    if (std::abs(dy) <= r) {
+      const double w = std::sqrt(r * r - dy * dy);
+      l = std::min(l, e.x() - w);
+      h = std::max(h, e.x() + w);
+    }
+  }
+  const Vec2 d = b - a;
+  const double len = d.norm();
+  if (len > 0) {
+    const double ux = d.x() / len, uy = d.y() / len;
+    // Along: t = ux (x - ax) + uy (y - ay) in [0, len];
+    // across: n = uy (x - ax) - ux (y - ay) in [-r, r].
+    double bl = -INFINITY, bh = INFINITY;
+    auto clip = [&](double coef, double constant, double mn, double mx) {
+      // mn <= coef * x + constant <= mx.
+      if (std::abs(coef) < 1e-12) {
+        if (constant < mn || constant > mx) bh = -INFINITY;
+        return;
+      }
+      double x0 = (mn - constant) / coef, x1 = (mx - constant) / coef;
+      if (x0 > x1) std::swap(x0, x1);
+      bl = std::max(bl, x0);
+      bh = std::min(bh, x1);
+    };
+    clip(ux, -ux * a.x() + uy * (y - a.y()), 0, len);
+    clip(uy, -uy * a.x() - ux * (y - a.y()), -r, r);
+    if (bl <= bh) {
+      l = std::min(l, bl);
+      h = std::max(h, bh);
+    }
+  }
+  *lo = l;
+  *hi = h;
+  return l <= h;
+}
+
 }  // namespace
 
 ObstacleView::ObstacleView(const CollisionChecker& checker) {
   rect_ = dynamic_cast<const RectCollisionChecker*>(&checker);
   if (rect_ == nullptr) grid_ = dynamic_cast<const GridCollisionChecker*>(&checker);
-  if (rect_ != nullptr) boxes_ = rect_->obstacles();
 }
 
 void ObstacleView::Focus(const Box& region) {
@@ -73,8 +130,16 @@ void ObstacleView::Focus(const Box& region) {
     if (b.max.x() >= region.min.x() && b.min.x() <= region.max.x() && b.max.y() >= region.min.y() &&
         b.min.y() <= region.max.y()) {
       boxes_.push_back(b);
+      max_box_width_ = std::max(max_box_width_, b.Width());
     }
   }
+  std::sort(boxes_.begin(), boxes_.end(), [](const Box& p, const Box& q) {
+    return p.min.x() < q.min.x() ||
+           (p.min.x() == q.min.x() &&
+            (p.min.y() < q.min.y() ||
+             (p.min.y() == q.min.y() &&
+              (p.max.x() < q.max.x() || (p.max.x() == q.max.x() && p.max.y() < q.max.y())))));
+  });
   work_ += rect_->obstacles().size();
 }
 
@@ -107,8 +172,10 @@ int ObstacleView::RectCorners(const Vec2 tv[3], const Vec2& a, const Vec2& c, do
   Tri t;
   if (!MakeTri(tv[0], tv[1], tv[2], &t)) return 0;
   int hits = 0;
-  work_ += boxes_.size();
-  for (const Box& bx : boxes_) {
+  const auto [first, last] = BoxRange(t.minx, t.maxx);
+  work_ += last - first;
+  for (size_t k = first; k < last; ++k) {
+    const Box& bx = boxes_[k];
     if (!BoxMeetsTri(bx.min.x(), bx.min.y(), bx.max.x(), bx.max.y(), t)) continue;
     ++hits;
     AddCorners(bx.min.x(), bx.min.y(), bx.max.x(), bx.max.y(), t, a, c, side, out);
@@ -166,6 +233,229 @@ int ObstacleView::GridCorners(const Vec2 tv[3], const Vec2& a, const Vec2& c, do
     }
   }
   return hits;
+}
+
+void ObstacleView::CornersNearPath(const Polyline& path, double radius, double bound,
+                                   std::vector<Corner>* out) const {
+  if (path.empty()) return;
+  if (grid_ != nullptr) {
+    GridCornersNearPath(path, radius, bound, out);
+    return;
+  }
+  if (rect_ == nullptr) return;
+  const Vec2& s = path.front();
+  const Vec2& g = path.back();
+  Box region{path[0], path[0]};
+  for (const Vec2& p : path) {
+    region.min = region.min.cwiseMin(p);
+    region.max = region.max.cwiseMax(p);
+  }
+  region = region.Grown(radius);
+  const double r2 = radius * radius;
+  const auto [first, last] = BoxRange(region.min.x(), region.max.x());
+  work_ += last - first;
+  for (size_t k = first; k < last; ++k) {
+    const Box& b = boxes_[k];
+    if (b.max.x() < region.min.x() || b.max.y() < region.min.y() || b.min.y() > region.max.y()) {
+      continue;
+    }
+    const Corner corners[4] = {{b.min, 1, 1},
+                               {Vec2(b.max.x(), b.min.y()), -1, 1},
+                               {Vec2(b.min.x(), b.max.y()), 1, -1},
+                               {b.max, -1, -1}};
+    for (const Corner& k : corners) {
+      if ((k.p - s).norm() + (k.p - g).norm() >= bound) continue;
+      if (!NearPath(k.p, path, r2)) continue;
+      if (!rect_->PointFree(k.p)) continue;
+      out->push_back(k);
+    }
+  }
+}
+
+void ObstacleView::GridCornersNearPath(const Polyline& path, double radius, double bound,
+                                       std::vector<Corner>* out) const {
+  const OccupancyGrid& g = grid_->grid();
+  const double inv = 1.0 / g.resolution;
+  const double r = radius * inv;
+  const int W = g.width, H = g.height;
+  std::vector<uint64_t> keys;
+  Polyline cells;
+  cells.reserve(path.size());
+  for (const Vec2& p : path) cells.push_back((p - g.origin) * inv);
+  for (size_t k = 0; k + 1 < cells.size() || (cells.size() == 1 && k == 0); ++k) {
+    const Vec2& a = cells[k];
+    const Vec2& b = k + 1 < cells.size() ? cells[k + 1] : cells[k];
+    const int y0 = std::max(0, static_cast<int>(std::ceil(std::min(a.y(), b.y()) - r)));
+    const int y1 = std::min(H, static_cast<int>(std::floor(std::max(a.y(), b.y()) + r)));
+    for (int y = y0; y <= y1; ++y) {
+      double lo, hi;
+      if (!CapsuleRow(a, b, r, y, &lo, &hi)) continue;
+      const int i0 = std::max(0, static_cast<int>(std::ceil(lo)));
+      const int i1 = std::min(W, static_cast<int>(std::floor(hi)));
+      work_ += static_cast<uint64_t>(std::max(0, i1 - i0 + 1));
+      for (int i = i0; i <= i1; ++i) {
+        const int n =
+            g.Blocked(i - 1, y - 1) + g.Blocked(i, y - 1) + g.Blocked(i - 1, y) + g.Blocked(i, y);
+        if (n == 1) keys.push_back(static_cast<uint64_t>(y) * (W + 1) + i);
+      }
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  const Vec2& s = path.front();
+  const Vec2& t = path.back();
+  for (uint64_t key : keys) {
+    const int i = static_cast<int>(key % (W + 1)), y = static_cast<int>(key / (W + 1));
+    Corner c;
+    c.p = g.origin + Vec2(i, y) * g.resolution;
+    if ((c.p - s).norm() + (c.p - t).norm() >= bound) continue;
+    c.sx = g.Blocked(i, y - 1) || g.Blocked(i, y) ? 1 : -1;
+    c.sy = g.Blocked(i - 1, y) || g.Blocked(i, y) ? 1 : -1;
+    out->push_back(c);
+  }
+}
+
+std::pair<size_t, size_t> ObstacleView::BoxRange(double x0, double x1) const {
+  // Boxes with min.x in [x0 - max width, x1]: every box meeting [x0, x1].
+  auto lo = std::lower_bound(boxes_.begin(), boxes_.end(), x0 - max_box_width_,
+                             [](const Box& b, double x) { return b.min.x() < x; });
+  auto hi =
+      std::upper_bound(lo, boxes_.end(), x1, [](double x, const Box& b) { return x < b.min.x(); });
+  return {static_cast<size_t>(lo - boxes_.begin()), static_cast<size_t>(hi - boxes_.begin())};
+}
+
+namespace {
+
+// The ellipse |p - s| + |p - g| < bound as a quadratic form, to intersect it
+// with horizontal lines.
+struct Ellipse {
+  Vec2 c, e1, e2;
+  double ia2 = 0, ib2 = 0;  // 1 / a^2, 1 / b^2.
+  bool ok = false;
+
+  Ellipse(const Vec2& s, const Vec2& g, double bound) {
+    c = 0.5 * (s + g);
+    const double a = 0.5 * bound, f = 0.5 * (g - s).norm();
+    if (!(a > f)) return;
+    e1 = f > 0 ? Vec2((g - s) / (2 * f)) : Vec2(1, 0);
+    e2 = Vec2(-e1.y(), e1.x());
+    ia2 = 1 / (a * a);
+    ib2 = 1 / (a * a - f * f);
+    ok = true;
+  }
+  // The x-interval of the ellipse on the line at height y (false: misses).
+  bool Row(double y, double* lo, double* hi) const {
+    const double dy = y - c.y();
+    const double A = e1.x() * e1.x() * ia2 + e2.x() * e2.x() * ib2;
+    const double B = 2 * dy * (e1.x() * e1.y() * ia2 + e2.x() * e2.y() * ib2);
+    const double C = dy * dy * (e1.y() * e1.y() * ia2 + e2.y() * e2.y() * ib2) - 1;
+    const double disc = B * B - 4 * A * C;
+    if (!(disc > 0)) return false;
+    const double r = std::sqrt(disc);
+    *lo = c.x() + (-B - r) / (2 * A);
+    *hi = c.x() + (-B + r) / (2 * A);
+    return true;
+  }
+  double MinY() const { return c.y() - std::sqrt(e1.y() * e1.y() / ia2 + e2.y() * e2.y() / ib2); }
+  double MaxY() const { return c.y() + std::sqrt(e1.y() * e1.y() / ia2 + e2.y() * e2.y() / ib2); }
+  double MinX() const { return c.x() - std::sqrt(e1.x() * e1.x() / ia2 + e2.x() * e2.x() / ib2); }
+  double MaxX() const { return c.x() + std::sqrt(e1.x() * e1.x() / ia2 + e2.x() * e2.x() / ib2); }
+};
+
+}  // namespace
+
+Box EllipseBounds(const Vec2& s, const Vec2& g, double bound) {
+  const Ellipse e(s, g, bound);
+  if (!e.ok) return Box{s.cwiseMin(g), s.cwiseMax(g)};
+  return Box{Vec2(e.MinX(), e.MinY()), Vec2(e.MaxX(), e.MaxY())};
+}
+
+void ObstacleView::CornersInEllipse(const Vec2& s, const Vec2& g, double bound,
+                                    std::vector<Corner>* out) const {
+  if (grid_ != nullptr) {
+    GridCornersInEllipse(s, g, bound, out);
+    return;
+  }
+  if (rect_ == nullptr) return;
+  const Box region = EllipseBounds(s, g, bound);
+  const auto [first, last] = BoxRange(region.min.x(), region.max.x());
+  work_ += last - first;
+  for (size_t k = first; k < last; ++k) {
+    const Box& b = boxes_[k];
+    if (b.max.x() < region.min.x() || b.max.y() < region.min.y() || b.min.y() > region.max.y()) {
+      continue;
+    }
+    const Corner corners[4] = {{b.min, 1, 1},
+                               {Vec2(b.max.x(), b.min.y()), -1, 1},
+                               {Vec2(b.min.x(), b.max.y()), 1, -1},
+                               {b.max, -1, -1}};
+    for (const Corner& q : corners) {
+      if ((q.p - s).norm() + (q.p - g).norm() >= bound) continue;
+      if (!rect_->PointFree(q.p)) continue;
+      out->push_back(q);
+    }
+  }
+}
+
+void ObstacleView::GridCornersInEllipse(const Vec2& s, const Vec2& g, double bound,
+                                        std::vector<Corner>* out) const {
+  const OccupancyGrid& grid = grid_->grid();
+  const double inv = 1.0 / grid.resolution;
+  const Vec2 sc = (s - grid.origin) * inv, gc = (g - grid.origin) * inv;
+  const Ellipse e(sc, gc, bound * inv);
+  if (!e.ok) return;
+  const int W = grid.width, H = grid.height;
+  const int y0 = std::max(0, static_cast<int>(std::ceil(e.MinY())));
+  const int y1 = std::min(H, static_cast<int>(std::floor(e.MaxY())));
+  const uint8_t* cells = grid.blocked.data();
+  for (int y = y0; y <= y1; ++y) {
+    double lo, hi;
+    if (!e.Row(y, &lo, &hi)) continue;
+    const int i0 = std::max(0, static_cast<int>(std::ceil(lo)));
+    const int i1 = std::min(W, static_cast<int>(std::floor(hi)));
+    if (i1 < i0) continue;
+    work_ += static_cast<uint64_t>(i1 - i0 + 1);
+    // Vertex (i, y) sits between cell rows y - 1 (below) and y (above).
+    const uint8_t* below = y > 0 ? cells + static_cast<size_t>(y - 1) * W : nullptr;
+    const uint8_t* above = y < H ? cells + static_cast<size_t>(y) * W : nullptr;
+    auto blocked = [&](const uint8_t* row, int i) {
+      return row == nullptr || i < 0 || i >= W || row[i] != 0;
+    };
+    bool bl = blocked(below, i0 - 1), al = blocked(above, i0 - 1);
+    for (int i = i0; i <= i1; ++i) {
+      const bool br = blocked(below, i), ar = blocked(above, i);
+      if (bl + br + al + ar == 1) {
+        Corner q;
+        q.p = grid.origin + Vec2(i, y) * grid.resolution;
+        if ((q.p - s).norm() + (q.p - g).norm() < bound) {
+          q.sx = br || ar ? 1 : -1;
+          q.sy = al || ar ? 1 : -1;
+          out->push_back(q);
+        }
+      }
+      bl = br;
+      al = ar;
+    }
+  }
+}
+
+bool ObstacleView::SurelyBlocked(const Vec2& a, const Vec2& b) const {
+  if (grid_ == nullptr) return false;
+  const OccupancyGrid& g = grid_->grid();
+  const double inv = 1.0 / g.resolution;
+  const Vec2 ua = (a - g.origin) * inv, d = (b - a) * inv;
+  const int samples = std::clamp(static_cast<int>(std::abs(d.x()) + std::abs(d.y())), 1, 24);
+  for (int k = 1; k <= samples; ++k) {
+    const double t = (k - 0.5) / samples;
+    const double u = ua.x() + d.x() * t, v = ua.y() + d.y() * t;
+    const double fu = std::floor(u), fv = std::floor(v);
+    // Only points clearly inside a cell count (not on its boundary).
+    if (u - fu < 1e-6 || fu + 1 - u < 1e-6 || v - fv < 1e-6 || fv + 1 - v < 1e-6) continue;
+    const int i = static_cast<int>(fu), j = static_cast<int>(fv);
+    if (i < 0 || j < 0 || i >= g.width || j >= g.height) continue;
+    if (g.blocked[static_cast<size_t>(j) * g.width + i] != 0) return true;
+  }
+  return false;
 }
 
 bool HullChain(const Vec2& a, const Vec2& c, double side, std::vector<Vec2>* points,

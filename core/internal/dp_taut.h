@@ -10,12 +10,22 @@
 #define DPNAV_CORE_INTERNAL_DP_TAUT_H_
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/collision.h"
 #include "core/geometry.h"
 
 namespace dpnav::internal {
+
+// An obstacle corner where a shortest path may bend: its position and the
+// quadrant (sx, sy) in which the obstacle lies beside it (the obstacle holds
+// the points q + (sx * e, sy * f) for small e, f > 0).
+struct Corner {
+  Vec2 p;
+  int8_t sx = 0;
+  int8_t sy = 0;
+};
 
 class ObstacleView {
  public:
@@ -24,8 +34,8 @@ class ObstacleView {
   // False for a checker kind the view does not know (then no taut steps).
   bool supported() const { return rect_ != nullptr || grid_ != nullptr; }
 
-  // Rect worlds: keeps only the boxes that meet `region` (every later
-  // triangle must lie inside it). Grids: nothing to do.
+  // Rect worlds: keeps only the boxes that meet `region` (every later query
+  // must lie inside it; until called, no box is kept). Grids: nothing to do.
   void Focus(const Box& region);
 
   // Appends to *out the corners of every obstacle whose open interior meets
@@ -35,20 +45,49 @@ class ObstacleView {
   // so the chord a-c is free whenever a-b and b-c are.
   int TriangleCorners(const Vec2& a, const Vec2& b, const Vec2& c, std::vector<Vec2>* out) const;
 
+  // Appends the convex obstacle corners (box corners that are free points;
+  // grid vertices with exactly one blocked cell around them) that lie within
+  // `radius` of `path` and inside the ellipse |s - q| + |q - g| < `bound`
+  // (s, g the path's ends): every bend of a path shorter than `bound` that
+  // stays within `radius` of `path` is one of them.
+  void CornersNearPath(const Polyline& path, double radius, double bound,
+                       std::vector<Corner>* out) const;
+
+  // Appends the convex obstacle corners inside the ellipse
+  // |s - q| + |q - g| < `bound`: every bend of every path from s to g shorter
+  // than `bound` is one of them. Rect worlds: only the focused boxes.
+  void CornersInEllipse(const Vec2& s, const Vec2& g, double bound, std::vector<Corner>* out) const;
+
+  // True when a sample point of a-b lies strictly inside a blocked grid cell
+  // (then the segment is certainly not free; false says nothing). Grids
+  // only; a few cell lookups instead of a full traversal.
+  bool SurelyBlocked(const Vec2& a, const Vec2& b) const;
+
   // Cells (grids) or boxes (rect worlds) looked at so far: a cost measure.
   uint64_t work() const { return work_; }
 
  private:
+  // The index range of the sorted boxes that may meet the slab [x0, x1].
+  std::pair<size_t, size_t> BoxRange(double x0, double x1) const;
   int RectCorners(const Vec2 t[3], const Vec2& a, const Vec2& c, double side,
                   std::vector<Vec2>* out) const;
   int GridCorners(const Vec2 t[3], const Vec2& a, const Vec2& c, double side,
                   std::vector<Vec2>* out) const;
 
+  void GridCornersNearPath(const Polyline& path, double radius, double bound,
+                           std::vector<Corner>* out) const;
+  void GridCornersInEllipse(const Vec2& s, const Vec2& g, double bound,
+                            std::vector<Corner>* out) const;
+
   const RectCollisionChecker* rect_ = nullptr;
   const GridCollisionChecker* grid_ = nullptr;
-  std::vector<Box> boxes_;  // Rect worlds: the focused boxes.
+  std::vector<Box> boxes_;  // Rect worlds: the focused boxes, by min.x.
+  double max_box_width_ = 0;
   mutable uint64_t work_ = 0;
 };
+
+// The bounding box of the ellipse |p - s| + |p - g| < bound.
+Box EllipseBounds(const Vec2& s, const Vec2& g, double bound);
 
 // The vertices strictly between a and c of the chain from a to c along the
 // convex hull of `points` plus a and c, on the side of the line a-c where

@@ -1,0 +1,57 @@
+// dp_plus's corridor search: the shortest path from s to g whose bends are
+// obstacle corners near the current path (an A* over that small visibility
+// graph, edges tested lazily by the exact checker, only taut turns expanded).
+// It finds the better side of an obstacle, or a narrow gap between two
+// obstacles, that the skeleton (a raster) could not see.
+//
+// Pure function over its inputs; per-call scratch only: thread-safe.
+#ifndef DPNAV_CORE_INTERNAL_DP_CORRIDOR_H_
+#define DPNAV_CORE_INTERNAL_DP_CORRIDOR_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "core/collision.h"
+#include "core/geometry.h"
+#include "core/internal/dp_taut.h"
+
+namespace dpnav::internal {
+
+struct CorridorStats {
+  uint64_t collision_checks = 0;
+  uint64_t expansions = 0;
+  uint64_t relaxations = 0;
+  uint64_t pushes = 0;
+  uint64_t failed = 0;
+  uint64_t quick_rejects = 0;
+};
+
+// True when a free path from s to g through `corners` shorter than `bound`
+// exists and was found within `max_checks` segment tests; it is written to
+// *out (s and g included). Each segment of it was tested by `checker`.
+// `view`, when given, rejects some blocked segments before the checker is
+// asked (ObstacleView::SurelyBlocked).
+bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& checker,
+                    const ObstacleView* view, const Vec2& s, const Vec2& g, double bound,
+                    uint64_t max_checks, Polyline* out, CorridorStats* stats);
+
+// True when the turn p -> q -> w bends around the obstacle of corner q (its
+// quadrant (sx, sy)) with both segments tangent to it there: the only turns a
+// shortest path makes at an obstacle corner.
+inline bool TautTurn(const Vec2& p, const Corner& q, const Vec2& w) {
+  const Vec2 d1 = q.p - p, d2 = w - q.p;
+  if ((d1.x() * q.sx) * (d1.y() * q.sy) > 0) return false;
+  if ((d2.x() * q.sx) * (d2.y() * q.sy) > 0) return false;
+  const double turn = d1.x() * d2.y() - d1.y() * d2.x();
+  const double side = d1.x() * q.sy - d1.y() * q.sx;
+  return (turn > 0 && side > 0) || (turn < 0 && side < 0);
+}
+
+// True when a segment arriving at corner q along d could bend there.
+inline bool TangentAt(const Corner& q, const Vec2& d) {
+  return (d.x() * q.sx) * (d.y() * q.sy) <= 0;
+}
+
+}  // namespace dpnav::internal
+
+#endif  // DPNAV_CORE_INTERNAL_DP_CORRIDOR_H_

@@ -1,0 +1,176 @@
+// dp_plus's steps:
+// 1. Taut: the skeleton path pulled tight in its homotopy class (hull
+//    wrapping, dp_taut.h). Exact within the class, and cheap.
+// 2. Global: the skeleton often passes the wrong side of an obstacle, or
+//    misses a gap narrower than its raster. Every shorter path bends only at
+//    convex corners inside the ellipse |s - q| + |q - g| < L (L the taut
+//    length), so a lazy A* over those corners (dp_corridor.h) finds the
+//    shortest one, or proves there is none, when there are few enough.
+// 3. Local: when the ellipse held too many corners, the same search over the
+//    corners near the current path.
+// Each candidate is pulled taut again, tested with the map's checker, and
+// kept only when it is shorter, so the result is never longer than the
+// initial path and always free when it is.
+#include "core/internal/dp_plus.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "core/internal/dp_corridor.h"
+#include "core/internal/dp_taut.h"
+
+namespace dpnav::internal {
+namespace {
+
+PlanOutcome FromStop(StopReason reason) {
+  return reason == StopReason::kCancelled ? PlanOutcome::kCancelled
+                                          : PlanOutcome::kDeadlineExceeded;
+}
+
+// Keeps the `keep` corners with the smallest |s - q| + |q - g| (ties by
+// index, so the choice is deterministic), in their original order.
+void KeepMostPromising(const Vec2& s, const Vec2& g, size_t keep, std::vector<Corner>* corners) {
+  if (corners->size() <= keep) return;
+  std::vector<std::pair<double, size_t>> cost(corners->size());
+  for (size_t i = 0; i < corners->size(); ++i) {
+    const Vec2& q = (*corners)[i].p;
+    cost[i] = {(q - s).norm() + (q - g).norm(), i};
+  }
+  std::nth_element(cost.begin(), cost.begin() + static_cast<std::ptrdiff_t>(keep), cost.end());
+  cost.resize(keep);
+  std::sort(cost.begin(), cost.end(),
+            [](const auto& a, const auto& b) { return a.second < b.second; });
+  std::vector<Corner> kept;
+  kept.reserve(keep);
+  for (const auto& c : cost) kept.push_back((*corners)[c.second]);
+  corners->swap(kept);
+}
+
+class Refiner {
+ public:
+  Refiner(const CollisionChecker& checker, const DpOptions& options, const DpPlusTuning& tuning,
+          PlanCounters* counters)
+      : checker_(checker),
+        options_(options),
+        tuning_(tuning),
+        counters_(counters),
+        view_(checker) {}
+
+  ~Refiner() {
+    if (counters_ != nullptr) {
+      counters_->collision_checks += checks_;
+      counters_->dp_iterations += iterations_;
+    }
+  }
+
+  PlanOutcome Run(const Polyline& initial, const StopCondition& stop, Polyline* out) {
+    Polyline path = Dedup(initial);
+    *out = path;
+    if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
+    if (path.size() <= 2) return PlanOutcome::kOk;
+    const Vec2 s = path.front(), g = path.back();
+
+    // Everything later lies in the initial path's bounding box or in the
+    // ellipse of its length.
+    Box region{s, s};
+    for (const Vec2& p : path) {
+      region.min = region.min.cwiseMin(p);
+      region.max = region.max.cwiseMax(p);
+    }
+    const Box ell = EllipseBounds(s, g, PathLength(path));
+    region.min = region.min.cwiseMin(ell.min);
+    region.max = region.max.cwiseMax(ell.max);
+    view_.Focus(region);
+
+    // 1. Taut.
+    Polyline best = path;
+    if (!Tighten(&best)) {
+      best = path;
+      TautStats st;
+      PullTaut(view_, checker_, /*checked=*/true, kMaxPasses, &best, &st);
+      checks_ += st.collision_checks;
+      iterations_ += static_cast<uint64_t>(st.passes);
+    }
+    double length = PathLength(best);
+    *out = best;
+
+    // 2. Global.
+    bool truncated = true;
+    if (tuning_.global_corners > 0 && length > (g - s).norm() * (1 + 1e-12)) {
+      if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
+      corners_.clear();
+      view_.CornersInEllipse(s, g, length, &corners_);
+      truncated = corners_.size() > static_cast<size_t>(tuning_.global_corners);
+      KeepMostPromising(s, g, static_cast<size_t>(tuning_.global_corners), &corners_);
+      Search(tuning_.global_checks, &best, &length);
+      *out = best;
+    }
+
+    // 3. Local.
+    if (truncated && tuning_.local_rounds > 0) {
+      const double radius = tuning_.local_radius_cells * options_.cell_size;
+      for (int round = 0; round < tuning_.local_rounds; ++round) {
+        if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
+        corners_.clear();
+        view_.CornersNearPath(best, radius, length, &corners_);
+        if (!Search(tuning_.local_checks, &best, &length)) break;
+        *out = best;
+      }
+    }
+    *out = Dedup(best);
+    return PlanOutcome::kOk;
+  }
+
+ private:
+  static constexpr int kMaxPasses = 1000;
+
+  // Pulls *path taut without tests, then tests the result once. False (and
+  // *path undefined) when the result is not free or not shorter.
+  bool Tighten(Polyline* path) {
+    const double before = PathLength(*path);
+    TautStats st;
+    PullTaut(view_, checker_, /*checked=*/false, kMaxPasses, path, &st);
+    iterations_ += static_cast<uint64_t>(st.passes);
+    checks_ += path->size() > 1 ? path->size() - 1 : 1;
+    return checker_.PathFree(*path) && PathLength(*path) <= before;
+  }
+
+  // The corner search over corners_, then taut; replaces *best when shorter.
+  bool Search(uint64_t max_checks, Polyline* best, double* length) {
+    CorridorStats cs;
+    const bool found = CorridorSearch(corners_, checker_, &view_, best->front(), best->back(),
+                                      *length, max_checks, &candidate_, &cs);
+    checks_ += cs.collision_checks;
+    if (!found) return false;
+    raw_ = candidate_;  // Every segment tested free by the search.
+    if (!Tighten(&candidate_)) candidate_.swap(raw_);
+    const double len = PathLength(candidate_);
+    if (!(len < *length)) return false;
+    best->swap(candidate_);
+    *length = len;
+    return true;
+  }
+
+  const CollisionChecker& checker_;
+  const DpOptions& options_;
+  const DpPlusTuning& tuning_;
+  PlanCounters* counters_;
+  ObstacleView view_;
+  std::vector<Corner> corners_;
+  Polyline candidate_, raw_;
+  uint64_t checks_ = 0;
+  uint64_t iterations_ = 0;
+};
+
+}  // namespace
+
+PlanOutcome RefinePlus(const Polyline& initial, const CollisionChecker& checker,
+                       const DpOptions& options, const DpPlusTuning& tuning,
+                       const StopCondition& stop, Polyline* out, PlanCounters* counters) {
+  Refiner refiner(checker, options, tuning, counters);
+  return refiner.Run(initial, stop, out);
+}
+
+}  // namespace dpnav::internal

@@ -1,0 +1,36 @@
+// dp_plus, the refinement behind RefineDpPlus, with its tuning knobs exposed
+// for tests and benchmarks. See RefinePlus for the steps.
+//
+// Pure function over its inputs (per-call scratch only): thread-safe.
+#ifndef DPNAV_CORE_INTERNAL_DP_PLUS_H_
+#define DPNAV_CORE_INTERNAL_DP_PLUS_H_
+
+#include <cstdint>
+
+#include "core/collision.h"
+#include "core/geometry.h"
+#include "core/plan_types.h"
+#include "core/stop_condition.h"
+
+namespace dpnav::internal {
+
+struct DpPlusTuning {
+  // Global step: at most this many corners (those with the smallest
+  // |s - q| + |q - g|) and this many segment tests; 0 disables the step.
+  int global_corners = 400;
+  uint64_t global_checks = 400;
+  // Local step, around the current path, when the global step had to drop
+  // corners: radius in DP cells (DpOptions::cell_size), rounds and tests.
+  double local_radius_cells = 4;
+  int local_rounds = 1;
+  uint64_t local_checks = 200;
+};
+
+// Same contract as RefineDpPlus.
+PlanOutcome RefinePlus(const Polyline& initial, const CollisionChecker& checker,
+                       const DpOptions& options, const DpPlusTuning& tuning,
+                       const StopCondition& stop, Polyline* out, PlanCounters* counters);
+
+}  // namespace dpnav::internal
+
+#endif  // DPNAV_CORE_INTERNAL_DP_PLUS_H_
