@@ -32,6 +32,13 @@ if(TARGET render_test)
   find_package(EXPAT REQUIRED)
   target_link_libraries(render_test PRIVATE EXPAT::EXPAT)
 endif()
+# `dpnav render` end to end (runs the binary, parses its SVG with expat).
+if(TARGET render_command_test)
+  find_package(EXPAT REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_dependencies(render_command_test dpnav)
+  target_link_libraries(render_command_test PRIVATE EXPAT::EXPAT nlohmann_json::nlohmann_json)
+endif()
 
 # Server and client tests: their owners set the libraries these link (see
 # server/CMakeLists.txt and client/CMakeLists.txt, which define the targets).

@@ -1,0 +1,274 @@
+// End-to-end tests of `dpnav render`: runs the binary on small map files
+// written here, parses the SVG with expat and the JSON line it prints, and
+// checks exit codes on bad flags and bad input.
+#include <expat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+
+namespace dpnav {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using json = nlohmann::json;
+
+const std::string kBinary = std::string(DPNAV_BINARY_DIR) + "/client/cli/dpnav";
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+class RenderCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           absl::StrCat("dpnav_render_cli_", ::getpid(), "_",
+                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    // 100 x 50 with three rectangles.
+    world_ = Write("small.json", R"({"name": "small <&> world", "width": 100, "height": 50,
+        "obstacles": [{"min_x": 10, "min_y": 10, "max_x": 20, "max_y": 40},
+                      {"min_x": 40, "min_y": 0, "max_x": 50, "max_y": 30},
+                      {"min_x": 70, "min_y": 20, "max_x": 90, "max_y": 30}]})");
+    // 12 x 6 MovingAI grid: a wall with a gap at the bottom.
+    grid_ = Write("tiny.map",
+                  "type octile\nheight 6\nwidth 12\nmap\n"
+                  "............\n"
+                  ".....@......\n"
+                  ".....@......\n"
+                  ".....@......\n"
+                  ".....@......\n"
+                  "............\n");
+    grid_scen_ = Write("tiny.map.scen",
+                       "version 1\n"
+                       "0\ttiny.map\t12\t6\t1\t1\t10\t1\t10\n"
+                       "0\ttiny.map\t12\t6\t0\t0\t11\t0\t11\n");
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  std::string Write(const std::string& name, const std::string& content) const {
+    std::ofstream(dir_ / name, std::ios::binary) << content;
+    return (dir_ / name).string();
+  }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  struct Run {
+    int exit_code = -1;
+    std::string out, err;
+    json info;  // The JSON line on stdout when there is one.
+  };
+  Run Render(const std::vector<std::string>& args) const {
+    std::vector<std::string> quoted = {Quote(kBinary), "render"};
+    for (const auto& a : args) quoted.push_back(Quote(a));
+    const std::string cmd = absl::StrCat(absl::StrJoin(quoted, " "), " > ", Quote(Path("stdout")),
+                                         " 2> ", Quote(Path("stderr")), " < /dev/null");
+    const int status = std::system(cmd.c_str());
+    Run r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = Slurp(Path("stdout"));
+    r.err = Slurp(Path("stderr"));
+    if (r.exit_code == 0 && !r.out.empty() && r.out[0] == '{') {
+      r.info = json::parse(r.out);  // Throws (fails the test) when malformed.
+    }
+    return r;
+  }
+
+  fs::path dir_;
+  std::string world_, grid_, grid_scen_;
+};
+
+struct Svg {
+  bool ok = false;
+  std::string error;
+  std::map<std::string, std::vector<std::map<std::string, std::string>>> by_class;
+  std::string root;
+  size_t Count(const std::string& cls) const {
+    auto it = by_class.find(cls);
+    return it == by_class.end() ? 0 : it->second.size();
+  }
+};
+
+Svg ParseSvg(const std::string& xml) {
+  Svg svg;
+  std::unique_ptr<XML_ParserStruct, void (*)(XML_Parser)> parser(XML_ParserCreate("UTF-8"),
+                                                                 XML_ParserFree);
+  XML_SetUserData(parser.get(), &svg);
+  XML_SetStartElementHandler(parser.get(),
+                             [](void* data, const XML_Char* name, const XML_Char** atts) {
+                               auto* s = static_cast<Svg*>(data);
+                               if (s->root.empty()) s->root = name;
+                               std::map<std::string, std::string> attrs;
+                               for (int k = 0; atts[k] != nullptr; k += 2)
+                                 attrs[atts[k]] = atts[k + 1];
+                               if (attrs.count("class"))
+                                 s->by_class[attrs["class"]].push_back(attrs);
+                             });
+  if (XML_Parse(parser.get(), xml.data(), static_cast<int>(xml.size()), XML_TRUE) ==
+      XML_STATUS_ERROR) {
+    svg.error = XML_ErrorString(XML_GetErrorCode(parser.get()));
+    return svg;
+  }
+  svg.ok = true;
+  return svg;
+}
+
+TEST_F(RenderCommandTest, RectWorldWithPathsIterationsAndPng) {
+  const bool have_png = std::system("command -v rsvg-convert > /dev/null 2>&1") == 0;
+  std::vector<std::string> args = {"--map", world_,         "--from", "5,45",         "--to",
+                                   "95,5",  "--iterations", "--out",  Path("out.svg")};
+  if (have_png) args.insert(args.end(), {"--png", Path("out.png")});
+  Run r = Render(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json& info = r.info;
+  EXPECT_EQ(info.at("map"), "small");  // The file's stem.
+  EXPECT_EQ(info.at("units"), "mm");
+  ASSERT_EQ(info.at("paths").size(), 3u) << info.dump();
+  EXPECT_EQ(info["paths"][0].at("label"), "skeleton (initial)");
+  EXPECT_EQ(info["paths"][1].at("label"), "dp");
+  EXPECT_EQ(info["paths"][2].at("label"), "dp_plus");
+  const double initial = info["paths"][0].at("length");
+  EXPECT_LE(info["paths"][1].at("length").get<double>(), initial);
+  EXPECT_LE(info["paths"][2].at("length").get<double>(), initial);
+  EXPECT_GE(info["paths"][2].at("length").get<double>(), std::hypot(90.0, 40.0) - 1e-9);
+
+  const std::string text = Slurp(Path("out.svg"));
+  EXPECT_EQ(info.at("svg_bytes").get<size_t>(), text.size());
+  Svg svg = ParseSvg(text);
+  ASSERT_TRUE(svg.ok) << svg.error;
+  EXPECT_EQ(svg.root, "svg");
+  EXPECT_EQ(svg.Count("obstacle"), 3u);
+  EXPECT_EQ(svg.Count("path"), 3u);
+  EXPECT_EQ(svg.Count("iteration"), info.at("iterations").get<size_t>());
+  EXPECT_EQ(svg.Count("start"), 1u);
+  EXPECT_EQ(svg.Count("goal"), 1u);
+  EXPECT_EQ(svg.Count("skeleton-arcs"), info.at("skeleton_arcs").get<size_t>() > 0 ? 1u : 0u);
+  EXPECT_EQ(svg.Count("skeleton-vertex"), info.at("skeleton_vertices").get<size_t>());
+  if (have_png) {
+    const std::string png = Slurp(Path("out.png"));
+    ASSERT_GT(png.size(), 8u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+  }
+}
+
+TEST_F(RenderCommandTest, MovingAiGridIsDrawnYDownFromTheScenario) {
+  Run r = Render({"--map", grid_, "--scen", grid_scen_, "--id", "0", "--planner", "dp_plus",
+                  "--size", "120", "--out", Path("grid.svg")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.info.at("units"), "cells");
+  Svg svg = ParseSvg(Slurp(Path("grid.svg")));
+  ASSERT_TRUE(svg.ok) << svg.error;
+  EXPECT_EQ(svg.Count("grid-blocked"), 1u);
+  ASSERT_EQ(svg.Count("start"), 1u);
+  ASSERT_EQ(svg.Count("map-area"), 1u);
+  // 120 px over 12 cells: 10 px per cell; the start is cell (1, 1), so its
+  // centre is 15 px below the map area's top edge (y down, as in the file).
+  const double top = std::stod(svg.by_class["map-area"][0].at("y"));
+  const double left = std::stod(svg.by_class["map-area"][0].at("x"));
+  EXPECT_DOUBLE_EQ(std::stod(svg.by_class["start"][0].at("cy")) - top, 15);
+  EXPECT_DOUBLE_EQ(std::stod(svg.by_class["start"][0].at("cx")) - left, 15);
+  EXPECT_DOUBLE_EQ(std::stod(svg.by_class["goal"][0].at("cx")) - left, 105);
+}
+
+TEST_F(RenderCommandTest, ThinningStepsAndRobotRadius) {
+  Run r = Render({"--map", world_, "--thinning", "2", "--raster-resolution", "1", "--no-skeleton",
+                  "--out", Path("thin.svg")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.info.at("thinning_iterations"), 2);
+  Svg svg = ParseSvg(Slurp(Path("thin.svg")));
+  ASSERT_TRUE(svg.ok) << svg.error;
+  EXPECT_EQ(svg.Count("raster"), 1u);
+  EXPECT_EQ(svg.Count("skeleton-arcs"), 0u);
+  EXPECT_EQ(svg.Count("path"), 0u);
+
+  r = Render({"--map", world_, "--robot-radius", "1.5", "--from", "5,45", "--to", "95,5",
+              "--planner", "skeleton", "--out", Path("radius.svg")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  svg = ParseSvg(Slurp(Path("radius.svg")));
+  ASSERT_TRUE(svg.ok) << svg.error;
+  EXPECT_EQ(svg.Count("obstacle"), 3u);
+  EXPECT_EQ(svg.Count("obstacle-original"), 3u);
+  EXPECT_EQ(svg.Count("path"), 1u);
+}
+
+TEST_F(RenderCommandTest, FailedQueryIsANoteNotAnError) {
+  Run r = Render({"--map", world_, "--from", "15,20", "--to", "95,5", "--out", Path("f.svg")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.info.at("paths").empty());
+  ASSERT_FALSE(r.info.at("notes").empty());
+  EXPECT_THAT(r.info["notes"][0].get<std::string>(), HasSubstr("START_OCCUPIED"));
+  EXPECT_TRUE(ParseSvg(Slurp(Path("f.svg"))).ok);
+}
+
+TEST_F(RenderCommandTest, BadFlagsAndInputsHaveTheirExitCodes) {
+  const std::string out = Path("x.svg");
+  struct Case {
+    std::vector<std::string> args;
+    int exit_code;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"--map", world_}, 2, "--out"},
+      {{"--out", out}, 2, "--map"},
+      {{"--map", world_, "--out", out, "--from", "1,2"}, 2, "--to"},
+      {{"--map", world_, "--out", out, "--from", "1,x", "--to", "2,2"}, 2, "--from"},
+      {{"--map", world_, "--out", out, "--from", "1,2", "--to", "2,2", "--scen", grid_scen_},
+       2,
+       "either"},
+      {{"--map", world_, "--out", out, "--id", "1"}, 2, "--scen"},
+      {{"--map", world_, "--out", out, "--planner", "astar", "--from", "1,2", "--to", "3,4"},
+       2,
+       "astar"},
+      {{"--map", world_, "--out", out, "--thinning", "-3"}, 2, "--thinning"},
+      {{"--map", world_, "--out", out, "--size", "5"}, 2, "--size"},
+      {{"--map", world_, "--out", out, "--iterations"}, 2, "--iterations"},
+      {{"--map", world_, "--out", out, "--bogus"}, 2, "bogus"},
+      {{"--map", Path("missing.json"), "--out", out}, 1, "missing.json"},
+      {{"--map", Path("notes.txt"), "--out", out}, 2, "notes.txt"},
+      {{"--map", grid_, "--scen", grid_scen_, "--id", "7", "--out", out}, 1, "--id 7"},
+      {{"--map", world_, "--out", Path("no/such/dir/x.svg")}, 1, "x.svg"},
+  };
+  for (const Case& c : cases) {
+    Run r = Render(c.args);
+    EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(c.args, " ") << "\n" << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << absl::StrJoin(c.args, " ");
+    EXPECT_THAT(r.err, HasSubstr("dpnav render: error:")) << absl::StrJoin(c.args, " ");
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(RenderCommandTest, HelpListsTheFlags) {
+  Run r = Render({"--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("--iterations"));
+  EXPECT_THAT(r.out, HasSubstr("--png"));
+}
+
+}  // namespace
+}  // namespace dpnav
