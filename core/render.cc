@@ -249,7 +249,14 @@ absl::StatusOr<std::string> RenderSvg(const RenderInput& input, const RenderOpti
   }
 
   const double legend_h = legend.empty() ? 0 : legend.size() * kLegendLine + kPad;
-  const double width = std::ceil(std::max(frame.width_px + 2 * kPad, kMinWidth));
+  // Wide enough for the longest legend line (13 px sans: at most ~7.5 px a
+  // character) and the title, so no text is cut off.
+  double text_px = title.size() * 9.0 + 2 * kPad;
+  for (const LegendLine& line : legend) {
+    text_px = std::max(text_px, 34 + 7.5 * line.text.size() + 2 * kPad);
+  }
+  const double width =
+      std::ceil(std::max({frame.width_px + 2 * kPad, kMinWidth, std::min(text_px, 4000.0)}));
   const double height = std::ceil(frame.top + frame.height_px + kPad + legend_h);
 
   std::string out;
