@@ -1,8 +1,14 @@
 #include "server/metrics_http.h"
 
+#include <arpa/inet.h>
 #include <civetweb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <mutex>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 
@@ -31,6 +37,7 @@ absl::Status MetricsHttpServer::Start(const std::string& host, int port) {
   std::string h = host;
   if (h == "::" || h == "[::]") h = "0.0.0.0";
   if (h == "::1" || h == "[::1]" || h == "localhost") h = "127.0.0.1";
+  host_ = h == "0.0.0.0" ? "127.0.0.1" : h;
   const std::string ports = absl::StrCat(h, ":", port);
   const char* options[] = {"listening_ports",    ports.c_str(), "num_threads", "2",
                            "request_timeout_ms", "10000",       nullptr};
@@ -47,10 +54,28 @@ absl::Status MetricsHttpServer::Start(const std::string& host, int port) {
 }
 
 void MetricsHttpServer::Stop() {
-  if (ctx_ != nullptr) {
+  if (ctx_ == nullptr) return;
+  // civetweb's listener polls in 2 s quanta; a connection wakes it so that
+  // mg_stop() returns at once instead of up to 2 s later.
+  std::atomic<bool> stopped{false};
+  std::thread stopper([&] {
     mg_stop(ctx_);
-    ctx_ = nullptr;
+    stopped.store(true);
+  });
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port_));
+  const bool wakeable = ::inet_pton(AF_INET, host_.c_str(), &addr.sin_addr) == 1;
+  for (int k = 0; wakeable && k < 100 && !stopped.load(); ++k) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd >= 0) {
+      ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+      ::close(fd);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  stopper.join();
+  ctx_ = nullptr;
 }
 
 }  // namespace dpnav::server

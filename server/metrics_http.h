@@ -35,6 +35,7 @@ class MetricsHttpServer {
   const Metrics* metrics_;
   ::mg_context* ctx_ = nullptr;
   int port_ = 0;
+  std::string host_;  // An address of the listener to connect to (IPv4).
 };
 
 }  // namespace dpnav::server
