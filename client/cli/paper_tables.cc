@@ -31,12 +31,14 @@ const std::vector<FlagSpec>& Specs() {
       {"worlds", "DIR", "folder of rect-NNN-*.json worlds, each with its .scen"},
       {"window", "W", "dp's window (default 3, the paper's)"},
       {"cell", "C", "dp's cell size in world units (default 100, the paper's mm)"},
+      {"repeat", "N", "time each query N times and keep the fastest (default 5)"},
   };
   return *specs;
 }
 
 void PrintUsage(std::FILE* out) {
-  std::fprintf(out, "usage: dpnav paper-tables --worlds DIR [--window W] [--cell C]\n%s",
+  std::fprintf(out,
+               "usage: dpnav paper-tables --worlds DIR [--window W] [--cell C] [--repeat N]\n%s",
                FlagHelp(Specs()).c_str());
 }
 
@@ -92,7 +94,7 @@ absl::StatusOr<std::vector<WorldFile>> FindWorlds(const std::string& dir) {
   return out;
 }
 
-absl::StatusOr<WorldResult> RunWorld(const WorldFile& wf, const DpOptions& paper_dp) {
+absl::StatusOr<WorldResult> RunWorld(const WorldFile& wf, const DpOptions& paper_dp, int repeat) {
   WorldResult res;
   res.obstacles = wf.obstacles;
   auto map = ReadMapFile(wf.json.string());
@@ -123,6 +125,10 @@ absl::StatusOr<WorldResult> RunWorld(const WorldFile& wf, const DpOptions& paper
       req.planner = kMethods[m];
       if (kMethods[m] == PlannerKind::kDp) req.dp = paper_dp;
       r[m] = Plan(pm, req);
+      // Planning is deterministic: the repeats only steady the time.
+      for (int k = 1; k < repeat; ++k) {
+        r[m].total_us = std::min(r[m].total_us, Plan(pm, req).total_us);
+      }
       if (!r[m].ok()) {
         all_ok = false;
         res.failures.push_back(absl::StrCat(res.name, " query ", k, " ",
@@ -173,6 +179,11 @@ int RunPaperTables(int argc, char** argv) {
   auto cell = flags->GetDouble("cell", 100);
   if (!cell.ok()) return PrintError(kName, cell.status().message(), kExitUsage);
   if (*cell <= 0) return PrintError(kName, "--cell must be > 0", kExitUsage);
+  auto repeat = flags->GetInt("repeat", 5);
+  if (!repeat.ok()) return PrintError(kName, repeat.status().message(), kExitUsage);
+  if (*repeat < 1 || *repeat > 1000) {
+    return PrintError(kName, "--repeat must be in 1..1000", kExitUsage);
+  }
   DpOptions paper_dp;
   paper_dp.window = static_cast<int>(*window);
   paper_dp.cell_size = *cell;
@@ -183,7 +194,7 @@ int RunPaperTables(int argc, char** argv) {
   std::vector<WorldResult> results;
   for (const WorldFile& wf : *worlds) {
     std::fprintf(stderr, "paper-tables: %s\n", wf.json.filename().string().c_str());
-    auto r = RunWorld(wf, paper_dp);
+    auto r = RunWorld(wf, paper_dp, static_cast<int>(*repeat));
     if (!r.ok()) return PrintError(kName, r.status(), kExitError);
     results.push_back(std::move(*r));
   }
@@ -231,15 +242,18 @@ int RunPaperTables(int argc, char** argv) {
       "\nThe paper (Yoon & Park, Table 1) reports on average -1.40 % w.r.t. the V-graph and "
       "13.35 % w.r.t. the S-graph for its DP method.\n\n";
 
-  out +=
+  absl::StrAppendFormat(
+      &out,
       "### Table 2: computation time\n\n"
-      "Mean time per query in ms (one thread, this machine), over the same queries. "
+      "Mean time per query in ms (one thread, this machine; each query's fastest of %d runs), "
+      "over the same queries. "
       "Preparation is per map and shared: the skeleton graph (rasterise, thin, build; used by "
       "S-graph, dp and dp_plus) and the visibility graph (V-graph). The paper's times (0.56 s "
       "to 7.69 s on a Pentium IV) include building the graphs.\n\n"
       "| obstacles | skeleton prep [ms] | V-graph prep [ms] | V-graph [ms] | S-graph [ms] | "
       "dp (paper) [ms] | dp_plus [ms] |\n"
-      "|---:|---:|---:|---:|---:|---:|---:|\n";
+      "|---:|---:|---:|---:|---:|---:|---:|\n",
+      *repeat);
   for (const WorldResult& r : results) {
     absl::StrAppendFormat(&out, "| %d | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f |\n", r.obstacles,
                           r.prepare_ms, r.visibility_ms, r.mean_ms[0], r.mean_ms[1], r.mean_ms[2],

@@ -256,6 +256,8 @@ TEST(PlanBatch, UsageErrors) {
       {{"plan-batch", "--map", map, "--scen"}, "--scen"},
       {{"frobnicate"}, "frobnicate"},
       {{"paper-tables"}, "--worlds"},
+      {{"paper-tables", "--worlds", kData, "--repeat", "0"}, "--repeat"},
+      {{"paper-tables", "--worlds", kData, "--window", "2"}, "--window"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(absl::StrJoin(c.args, " "));
