@@ -30,10 +30,16 @@ struct CorridorStats {
 // exists and was found within `max_checks` segment tests; it is written to
 // *out (s and g included). Each segment of it was tested by `checker`.
 // `view`, when given, rejects some blocked segments before the checker is
-// asked (ObstacleView::SurelyBlocked).
+// asked (ObstacleView::SurelyBlocked). `weight` >= 1 orders the queue by
+// g + weight * h: 1 is A* (the shortest path over the corners); larger
+// weights expand far fewer nodes and return a path at most `weight` times
+// longer than that shortest one.
+// The search gives up (false) after `max_checks` segment tests or
+// `max_relaxations` edge relaxations.
 bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& checker,
                     const ObstacleView* view, const Vec2& s, const Vec2& g, double bound,
-                    uint64_t max_checks, Polyline* out, CorridorStats* stats);
+                    uint64_t max_checks, uint64_t max_relaxations, double weight, Polyline* out,
+                    CorridorStats* stats);
 
 // True when the turn p -> q -> w bends around the obstacle of corner q (its
 // quadrant (sx, sy)) with both segments tangent to it there: the only turns a

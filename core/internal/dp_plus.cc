@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -46,6 +47,15 @@ void KeepMostPromising(const Vec2& s, const Vec2& g, size_t keep, std::vector<Co
   kept.reserve(keep);
   for (const auto& c : cost) kept.push_back((*corners)[c.second]);
   corners->swap(kept);
+}
+
+void SortUnique(std::vector<Corner>* corners) {
+  auto key = [](const Corner& c) { return std::make_tuple(c.p.x(), c.p.y(), c.sx, c.sy); };
+  std::sort(corners->begin(), corners->end(),
+            [&](const Corner& a, const Corner& b) { return key(a) < key(b); });
+  corners->erase(std::unique(corners->begin(), corners->end(),
+                             [&](const Corner& a, const Corner& b) { return key(a) == key(b); }),
+                 corners->end());
 }
 
 class Refiner {
@@ -96,26 +106,34 @@ class Refiner {
     double length = PathLength(best);
     *out = best;
 
-    // 2. Global.
+    // 2. Global: the corners of the length ellipse; when there are too many,
+    // the most promising ones plus those near the taut path.
+    const double radius = tuning_.local_radius_cells * options_.cell_size;
     bool truncated = true;
     if (tuning_.global_corners > 0 && length > (g - s).norm() * (1 + 1e-12)) {
       if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
       corners_.clear();
       view_.CornersInEllipse(s, g, length, &corners_);
       truncated = corners_.size() > static_cast<size_t>(tuning_.global_corners);
-      KeepMostPromising(s, g, static_cast<size_t>(tuning_.global_corners), &corners_);
-      Search(tuning_.global_checks, &best, &length);
+      if (truncated) {
+        KeepMostPromising(s, g, static_cast<size_t>(tuning_.global_corners), &corners_);
+        if (radius > 0) {
+          view_.CornersNearPath(best, radius, length, &corners_);
+          SortUnique(&corners_);
+        }
+      }
+      Search(tuning_.global_checks, tuning_.global_relaxations, tuning_.global_weight, &best,
+             &length);
       *out = best;
     }
 
-    // 3. Local.
-    if (truncated && tuning_.local_rounds > 0) {
-      const double radius = tuning_.local_radius_cells * options_.cell_size;
+    // 3. Local, around the new path.
+    if (truncated && radius > 0) {
       for (int round = 0; round < tuning_.local_rounds; ++round) {
         if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
         corners_.clear();
         view_.CornersNearPath(best, radius, length, &corners_);
-        if (!Search(tuning_.local_checks, &best, &length)) break;
+        if (!Search(tuning_.local_checks, tuning_.local_relaxations, 1.0, &best, &length)) break;
         *out = best;
       }
     }
@@ -138,10 +156,12 @@ class Refiner {
   }
 
   // The corner search over corners_, then taut; replaces *best when shorter.
-  bool Search(uint64_t max_checks, Polyline* best, double* length) {
+  bool Search(uint64_t max_checks, uint64_t max_relaxations, double weight, Polyline* best,
+              double* length) {
     CorridorStats cs;
-    const bool found = CorridorSearch(corners_, checker_, &view_, best->front(), best->back(),
-                                      *length, max_checks, &candidate_, &cs);
+    const bool found =
+        CorridorSearch(corners_, checker_, &view_, best->front(), best->back(), *length, max_checks,
+                       max_relaxations, weight, &candidate_, &cs);
     checks_ += cs.collision_checks;
     if (!found) return false;
     raw_ = candidate_;  // Every segment tested free by the search.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <utility>
 
 namespace dpnav::internal {
@@ -192,25 +193,29 @@ int ObstacleView::GridCorners(const Vec2 tv[3], const Vec2& a, const Vec2& c, do
   const int j0 = std::max(0, static_cast<int>(std::floor(t.miny)));
   const int j1 = std::min(g.height - 1, static_cast<int>(std::ceil(t.maxy)) - 1);
   int hits = 0;
+  // The triangle's vertices by y; the long edge v0-v2 bounds one side, the
+  // short edges v0-v1 and v1-v2 the other.
+  Vec2 v[3] = {t.p[0], t.p[1], t.p[2]};
+  std::sort(v, v + 3, [](const Vec2& p, const Vec2& q) { return p.y() < q.y(); });
+  const double span02 = v[2].y() - v[0].y(), span01 = v[1].y() - v[0].y();
+  const double span12 = v[2].y() - v[1].y();
+  const double k02 = span02 > 0 ? (v[2].x() - v[0].x()) / span02 : 0;
+  const double k01 = span01 > 0 ? (v[1].x() - v[0].x()) / span01 : 0;
+  const double k12 = span12 > 0 ? (v[2].x() - v[1].x()) / span12 : 0;
+  auto long_x = [&](double y) { return v[0].x() + (y - v[0].y()) * k02; };
+  auto short_x = [&](double y) {
+    return y <= v[1].y() ? (span01 > 0 ? v[0].x() + (y - v[0].y()) * k01 : v[1].x())
+                         : (span12 > 0 ? v[1].x() + (y - v[1].y()) * k12 : v[1].x());
+  };
   for (int j = j0; j <= j1; ++j) {
-    // The x-range of the triangle within the strip y in [j, j+1].
+    // The x-range of the triangle within the strip y in [j, j+1]: both
+    // boundaries at the strip's ends, and the middle vertex if inside.
     const double ylo = std::max<double>(j, t.miny), yhi = std::min<double>(j + 1, t.maxy);
-    double lo = INFINITY, hi = -INFINITY;
-    for (int k = 0; k < 3; ++k) {
-      const Vec2& p = t.p[k];
-      const Vec2& q = t.p[(k + 1) % 3];
-      if (p.y() >= ylo && p.y() <= yhi) {
-        lo = std::min(lo, p.x());
-        hi = std::max(hi, p.x());
-      }
-      if (p.y() == q.y()) continue;
-      for (double y : {ylo, yhi}) {
-        if ((y - p.y()) * (y - q.y()) <= 0) {
-          const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
-          lo = std::min(lo, x);
-          hi = std::max(hi, x);
-        }
-      }
+    const double a0 = long_x(ylo), a1 = long_x(yhi), b0 = short_x(ylo), b1 = short_x(yhi);
+    double lo = std::min({a0, a1, b0, b1}), hi = std::max({a0, a1, b0, b1});
+    if (v[1].y() > ylo && v[1].y() < yhi) {
+      lo = std::min(lo, v[1].x());
+      hi = std::max(hi, v[1].x());
     }
     if (!(lo <= hi)) continue;
     const int i0 = std::max(0, static_cast<int>(std::floor(lo - 1e-9)));
@@ -221,7 +226,10 @@ int ObstacleView::GridCorners(const Vec2 tv[3], const Vec2& a, const Vec2& c, do
     int i = i0;
     while (i <= i1) {
       if (row[i] == 0) {
-        ++i;
+        // Skip free cells a word at a time.
+        uint64_t w8;
+        while (i + 8 <= i1 + 1 && (std::memcpy(&w8, row + i, 8), w8 == 0)) i += 8;
+        while (i <= i1 && row[i] == 0) ++i;
         continue;
       }
       const int r0 = i;
@@ -415,15 +423,30 @@ void ObstacleView::GridCornersInEllipse(const Vec2& s, const Vec2& g, double bou
     const int i1 = std::min(W, static_cast<int>(std::floor(hi)));
     if (i1 < i0) continue;
     work_ += static_cast<uint64_t>(i1 - i0 + 1);
-    // Vertex (i, y) sits between cell rows y - 1 (below) and y (above).
+    // Vertex (i, y) sits between cell rows y - 1 (below) and y (above). A
+    // convex corner needs a change of state along one of the two rows at i,
+    // so stretches of 8 vertices without one are skipped a word at a time.
     const uint8_t* below = y > 0 ? cells + static_cast<size_t>(y - 1) * W : nullptr;
     const uint8_t* above = y < H ? cells + static_cast<size_t>(y) * W : nullptr;
     auto blocked = [&](const uint8_t* row, int i) {
       return row == nullptr || i < 0 || i >= W || row[i] != 0;
     };
-    bool bl = blocked(below, i0 - 1), al = blocked(above, i0 - 1);
-    for (int i = i0; i <= i1; ++i) {
-      const bool br = blocked(below, i), ar = blocked(above, i);
+    auto no_change8 = [&](const uint8_t* row, int i) {
+      // Cells i-1 .. i+7 of `row` all equal (needs 1 <= i and i + 7 < W).
+      if (row == nullptr) return true;
+      uint64_t p, q;
+      std::memcpy(&p, row + i - 1, 8);
+      std::memcpy(&q, row + i, 8);
+      return p == q;
+    };
+    int i = i0;
+    while (i <= i1) {
+      if (i >= 1 && i + 8 <= i1 && i + 7 < W && no_change8(below, i) && no_change8(above, i)) {
+        i += 8;
+        continue;
+      }
+      const bool bl = blocked(below, i - 1), br = blocked(below, i);
+      const bool al = blocked(above, i - 1), ar = blocked(above, i);
       if (bl + br + al + ar == 1) {
         Corner q;
         q.p = grid.origin + Vec2(i, y) * grid.resolution;
@@ -433,10 +456,129 @@ void ObstacleView::GridCornersInEllipse(const Vec2& s, const Vec2& g, double bou
           out->push_back(q);
         }
       }
-      bl = br;
-      al = ar;
+      ++i;
     }
   }
+}
+
+int ObstacleView::BlockingBox(const Vec2& a, const Vec2& b) const {
+  if (rect_ == nullptr) return -1;
+  const double lx = std::min(a.x(), b.x()), hx = std::max(a.x(), b.x());
+  const double ly = std::min(a.y(), b.y()), hy = std::max(a.y(), b.y());
+  const auto [first, last] = BoxRange(lx, hx);
+  for (size_t k = first; k < last; ++k) {
+    const Box& bx = boxes_[k];
+    if (bx.max.x() <= lx || bx.max.y() <= ly || bx.min.y() >= hy) continue;
+    if (SegmentEntersOpenBox(a, b, bx)) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+namespace {
+
+// The checker's tolerance, in cell units, for "on a grid line".
+constexpr double kLineEps = 1e-9;
+
+// floor and "near an integer" for values >= -1 (cell coordinates), by
+// integer conversion (std::floor / std::round are library calls without
+// SSE4.1).
+inline double FloorNonNeg(double v) {
+  const double t = static_cast<double>(static_cast<int64_t>(v));
+  return t > v ? t - 1 : t;
+}
+inline bool NearInt(double v, double* r) {
+  *r = FloorNonNeg(v + 0.5);
+  return std::abs(v - *r) <= kLineEps;
+}
+
+}  // namespace
+
+bool ObstacleView::GridPointFree(double u, double v) const {
+  const OccupancyGrid& g = grid_->grid();
+  if (!(u >= -kLineEps && v >= -kLineEps && u <= g.width + kLineEps && v <= g.height + kLineEps)) {
+    return false;
+  }
+  double ru, rv;
+  const bool on_x = NearInt(u, &ru), on_y = NearInt(v, &rv);
+  if (on_x && on_y) {
+    const int i = static_cast<int>(ru), j = static_cast<int>(rv);
+    const bool a = g.Blocked(i - 1, j - 1), b = g.Blocked(i, j - 1);
+    const bool c = g.Blocked(i - 1, j), d = g.Blocked(i, j);
+    if (a && b && c && d) return false;
+    if (a && d && !b && !c) return false;
+    if (b && c && !a && !d) return false;
+    return true;
+  }
+  if (on_x) {
+    const int i = static_cast<int>(ru), j = static_cast<int>(FloorNonNeg(v));
+    return !(g.Blocked(i - 1, j) && g.Blocked(i, j));
+  }
+  if (on_y) {
+    const int i = static_cast<int>(FloorNonNeg(u)), j = static_cast<int>(rv);
+    return !(g.Blocked(i, j - 1) && g.Blocked(i, j));
+  }
+  return !g.Blocked(static_cast<int>(FloorNonNeg(u)), static_cast<int>(FloorNonNeg(v)));
+}
+
+bool ObstacleView::SegmentFree(const Vec2& a, const Vec2& b) const {
+  if (grid_ == nullptr) return rect_ != nullptr && rect_->SegmentFree(a, b);
+  if (!grid_->Inside(a) || !grid_->Inside(b)) return false;
+  const OccupancyGrid& g = grid_->grid();
+  // Divisions as in the checker, so the rounding is the same.
+  const Vec2 qa = (a - g.origin) / g.resolution, qb = (b - g.origin) / g.resolution;
+  if (!GridPointFree(qa.x(), qa.y()) || !GridPointFree(qb.x(), qb.y())) return false;
+  const double du = qb.x() - qa.x(), dv = qb.y() - qa.y();
+  if (std::abs(du) <= kLineEps && std::abs(dv) <= kLineEps) return true;
+  // The checker's walk over the line crossings, in order: the open piece
+  // between two crossings is tested at its middle, each crossing at itself.
+  // Where a tested point is clearly off every grid line the test is a plain
+  // cell lookup, and a crossing of one line clearly away from the other
+  // lines needs no test (the cells on both sides are the pieces' cells);
+  // everything near a line or vertex goes through the full point rule.
+  constexpr double kNear = 1e-6;
+  auto off_lines = [](double v) {
+    const double f = FloorNonNeg(v);
+    return v - f > kNear && f + 1 - v > kNear;
+  };
+  const double sx = du > 0 ? 1 : -1, sy = dv > 0 ? 1 : -1;
+  const bool moves_x = std::abs(du) > kLineEps, moves_y = std::abs(dv) > kLineEps;
+  auto ceil_nn = [](double v) {
+    const double f = FloorNonNeg(v);
+    return f < v ? f + 1 : f;
+  };
+  const double next_x =
+      moves_x ? (du > 0 ? FloorNonNeg(qa.x() + kLineEps) + 1 : ceil_nn(qa.x() - kLineEps) - 1) : 0;
+  const double next_y =
+      moves_y ? (dv > 0 ? FloorNonNeg(qa.y() + kLineEps) + 1 : ceil_nn(qa.y() - kLineEps) - 1) : 0;
+  double tx = moves_x ? (next_x - qa.x()) / du : INFINITY;
+  double ty = moves_y ? (next_y - qa.y()) / dv : INFINITY;
+  const double dtx = moves_x ? sx / du : 0, dty = moves_y ? sy / dv : 0;
+  const uint8_t* cells = g.blocked.data();
+  const int W = g.width, H = g.height;
+  double t_prev = 0.0;
+  while (true) {
+    const double t_next = std::min({tx, ty, 1.0});
+    if (t_next > t_prev) {
+      const double tm = 0.5 * (t_prev + t_next);
+      const double u = qa.x() + du * tm, v = qa.y() + dv * tm;
+      if (off_lines(u) && off_lines(v)) {
+        const int i = static_cast<int>(u), j = static_cast<int>(v);
+        if (i >= W || j >= H || cells[static_cast<size_t>(j) * W + i] != 0) return false;
+      } else if (!GridPointFree(u, v)) {
+        return false;
+      }
+    }
+    if (t_next >= 1.0) break;
+    const bool cross_x = tx <= t_next + 1e-15, cross_y = ty <= t_next + 1e-15;
+    const double u = qa.x() + du * t_next, v = qa.y() + dv * t_next;
+    // One line crossed, the other coordinate clearly off the lines: implied.
+    const bool plain = cross_x != cross_y && (cross_x ? off_lines(v) : off_lines(u));
+    if (!plain && !GridPointFree(u, v)) return false;
+    if (cross_x) tx += dtx;
+    if (cross_y) ty += dty;
+    t_prev = t_next;
+  }
+  return true;
 }
 
 bool ObstacleView::SurelyBlocked(const Vec2& a, const Vec2& b) const {
@@ -444,16 +586,23 @@ bool ObstacleView::SurelyBlocked(const Vec2& a, const Vec2& b) const {
   const OccupancyGrid& g = grid_->grid();
   const double inv = 1.0 / g.resolution;
   const Vec2 ua = (a - g.origin) * inv, d = (b - a) * inv;
-  const int samples = std::clamp(static_cast<int>(std::abs(d.x()) + std::abs(d.y())), 1, 24);
-  for (int k = 1; k <= samples; ++k) {
-    const double t = (k - 0.5) / samples;
-    const double u = ua.x() + d.x() * t, v = ua.y() + d.y() * t;
-    const double fu = std::floor(u), fv = std::floor(v);
-    // Only points clearly inside a cell count (not on its boundary).
-    if (u - fu < 1e-6 || fu + 1 - u < 1e-6 || v - fv < 1e-6 || fv + 1 - v < 1e-6) continue;
-    const int i = static_cast<int>(fu), j = static_cast<int>(fv);
-    if (i < 0 || j < 0 || i >= g.width || j >= g.height) continue;
-    if (g.blocked[static_cast<size_t>(j) * g.width + i] != 0) return true;
+  // Sample points in the order 1/2, 1/4, 3/4, 1/8, ... (most blocked
+  // segments are blocked well inside), at most about one per cell.
+  const double cells_long = std::abs(d.x()) + std::abs(d.y());
+  const int levels = cells_long < 3 ? 1 : cells_long < 7 ? 2 : cells_long < 15 ? 3 : 4;
+  const uint8_t* cells = g.blocked.data();
+  for (int level = 1; level <= levels; ++level) {
+    const int parts = 1 << level;
+    const double step = 1.0 / parts;
+    for (int k = 1; k < parts; k += 2) {
+      const double t = k * step;
+      const double u = ua.x() + d.x() * t, v = ua.y() + d.y() * t;
+      if (!(u > 0 && v > 0 && u < g.width && v < g.height)) continue;
+      const int i = static_cast<int>(u), j = static_cast<int>(v);
+      // Only points clearly inside a cell count (not on its boundary).
+      if (u - i < 1e-6 || i + 1 - u < 1e-6 || v - j < 1e-6 || j + 1 - v < 1e-6) continue;
+      if (cells[static_cast<size_t>(j) * g.width + i] != 0) return true;
+    }
   }
   return false;
 }

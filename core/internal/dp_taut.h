@@ -63,6 +63,22 @@ class ObstacleView {
   // only; a few cell lookups instead of a full traversal.
   bool SurelyBlocked(const Vec2& a, const Vec2& b) const;
 
+  // Rect worlds: the index of a focused box whose open interior a-b enters,
+  // or -1; and the test against one such box (the primitive the checker
+  // uses). Grids: always -1 / false.
+  int BlockingBox(const Vec2& a, const Vec2& b) const;
+  bool EntersBox(int box, const Vec2& a, const Vec2& b) const {
+    return SegmentEntersOpenBox(a, b, boxes_[static_cast<size_t>(box)]);
+  }
+  bool is_rect() const { return rect_ != nullptr; }
+
+  // Grids: the same answer as GridCollisionChecker::SegmentFree (the same
+  // walk over the cell-line crossings with the same tolerance), written for
+  // speed; dp_plus uses it inside its search and confirms the final path with
+  // the checker itself. Rect worlds: the checker's answer.
+  bool SegmentFree(const Vec2& a, const Vec2& b) const;
+  bool is_grid() const { return grid_ != nullptr; }
+
   // Cells (grids) or boxes (rect worlds) looked at so far: a cost measure.
   uint64_t work() const { return work_; }
 
@@ -78,6 +94,8 @@ class ObstacleView {
                            std::vector<Corner>* out) const;
   void GridCornersInEllipse(const Vec2& s, const Vec2& g, double bound,
                             std::vector<Corner>* out) const;
+
+  bool GridPointFree(double u, double v) const;
 
   const RectCollisionChecker* rect_ = nullptr;
   const GridCollisionChecker* grid_ = nullptr;

@@ -322,3 +322,68 @@ TEST(HullChainTest, WrapsTheBSide) {
 
 }  // namespace
 }  // namespace dpnav
+
+namespace dpnav {
+namespace {
+
+// dp_plus's faster grid segment test must answer exactly as the checker.
+TEST(ObstacleViewTest, GridSegmentTestMatchesTheChecker) {
+  std::mt19937 rng(5);
+  int blocked_seen = 0, free_seen = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    OccupancyGrid g;
+    g.width = 12 + trial % 7;
+    g.height = 10 + trial % 5;
+    if (trial % 4 == 3) {
+      g.resolution = 0.05;
+      g.origin = Vec2(-1.25, 3.5);
+    }
+    std::bernoulli_distribution occupied(0.15 + 0.05 * (trial % 5));
+    g.blocked.resize(static_cast<size_t>(g.width) * g.height);
+    for (auto& c : g.blocked) c = occupied(rng);
+    GridCollisionChecker checker(g);
+    internal::ObstacleView view(checker);
+    std::uniform_int_distribution<int> ix(0, g.width), iy(0, g.height);
+    std::uniform_real_distribution<double> ux(0, g.width), uy(0, g.height);
+    auto point = [&](int kind) -> Vec2 {
+      double x, y;
+      switch (kind) {
+        case 0:  // A vertex.
+          x = ix(rng), y = iy(rng);
+          break;
+        case 1:  // A cell centre.
+          x = ix(rng) + 0.5, y = iy(rng) + 0.5;
+          break;
+        case 2:  // On a row line.
+          x = ux(rng), y = iy(rng);
+          break;
+        default:
+          x = ux(rng), y = uy(rng);
+          break;
+      }
+      return g.origin + Vec2(x, y) * g.resolution;
+    };
+    for (int k = 0; k < 3000; ++k) {
+      const Vec2 a = point(k % 4);
+      Vec2 b = point((k / 4) % 4);
+      if (k % 5 == 0) b = Vec2(a.x(), b.y());  // Axis-aligned.
+      if (k % 7 == 0) {
+        // Diagonal through vertices.
+        const int n = 1 + k % 4;
+        b = a + Vec2(n, (k % 2 ? n : -n)) * g.resolution;
+      }
+      const bool want = checker.SegmentFree(a, b);
+      ASSERT_EQ(view.SegmentFree(a, b), want) << "trial " << trial << " a=(" << a.x() << ","
+                                              << a.y() << ") b=(" << b.x() << "," << b.y() << ")";
+      (want ? free_seen : blocked_seen)++;
+      if (view.SurelyBlocked(a, b)) {
+        ASSERT_FALSE(want);
+      }
+    }
+  }
+  EXPECT_GT(free_seen, 10000);
+  EXPECT_GT(blocked_seen, 10000);
+}
+
+}  // namespace
+}  // namespace dpnav
