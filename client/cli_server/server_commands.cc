@@ -278,7 +278,6 @@ int RunServerCommand(int argc, char** argv) {
     ++k;
   }
   if (k >= argc) {
-    PrintServerUsage(stderr);
     return PrintError(label, "missing command (register, maps, get, delete, plan, health)",
                       kExitUsage);
   }

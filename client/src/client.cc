@@ -175,7 +175,8 @@ class Client::Impl : public std::enable_shared_from_this<Client::Impl> {
       args.SetMaxSendMessageSize(-1);
       args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, backoff_ms);
       args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, std::min(backoff_ms, 100));
-      args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, std::min(backoff_ms, 100));
+      // (GRPC_ARG_MIN_RECONNECT_BACKOFF_MS stays at gRPC's default: it is
+      // also the connect timeout, and a short one fails slow TLS handshakes.)
       // Separate connections per channel: a private subchannel pool, and
       // args that differ between channels and between clients.
       args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);

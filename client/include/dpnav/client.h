@@ -7,7 +7,9 @@
 // answers NOT_FOUND for a map this client registered (a server restarted
 // without a store, or a replica that never saw the map).
 //
-//   auto client = dpnav::Client::Create({.target = "127.0.0.1:50051"});
+//   dpnav::ClientOptions options;
+//   options.target = "127.0.0.1:50051";
+//   auto client = dpnav::Client::Create(options);
 //   auto reg = (*client)->RegisterMapFile("world.json");
 //   dpnav::v1::PlanPathRequest req;
 //   req.set_map_id(reg->map_id()); ...
