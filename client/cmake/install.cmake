@@ -5,7 +5,8 @@
 # Installed: the client headers, the generated dpnav.v1 / grpc.health.v1
 # headers, libdpnav_client.a, libdpnav_grpc.a, libdpnav_proto.a, the .proto
 # files (share/dpnav/proto, for other languages), dpnav-loadtest, and
-# lib/cmake/dpnav/{dpnavConfig,dpnavConfigVersion,dpnavTargets}.cmake.
+# lib/cmake/dpnav/{dpnavConfig,dpnavConfigVersion,dpnavTargets}.cmake
+# (component `client`; dpnav-loadtest is component `tools`).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -19,25 +20,26 @@ set_target_properties(dpnav_grpc PROPERTIES EXPORT_NAME grpc)
 
 install(TARGETS dpnav_client dpnav_grpc dpnav_proto
   EXPORT dpnavTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT client
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT client
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/dpnav
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT client FILES_MATCHING PATTERN "*.h")
 install(FILES
     ${DPNAV_GEN_DIR}/dpnav/v1/dpnav.pb.h
     ${DPNAV_GEN_DIR}/dpnav/v1/dpnav.grpc.pb.h
     ${DPNAV_GEN_DIR}/dpnav/v1/record.pb.h
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dpnav/v1)
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dpnav/v1 COMPONENT client)
 install(FILES
     ${DPNAV_GEN_DIR}/grpc/health/v1/health.pb.h
     ${DPNAV_GEN_DIR}/grpc/health/v1/health.grpc.pb.h
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/grpc/health/v1)
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/grpc/health/v1 COMPONENT client)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/proto/
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/dpnav/proto FILES_MATCHING PATTERN "*.proto")
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/dpnav/proto COMPONENT client
+  FILES_MATCHING PATTERN "*.proto")
 
-install(EXPORT dpnavTargets NAMESPACE dpnav:: DESTINATION ${DPNAV_CMAKE_DIR})
+install(EXPORT dpnavTargets NAMESPACE dpnav:: DESTINATION ${DPNAV_CMAKE_DIR} COMPONENT client)
 configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/dpnavConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/dpnavConfig.cmake
   INSTALL_DESTINATION ${DPNAV_CMAKE_DIR})
@@ -46,4 +48,15 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dpnavConfigVersion.
 install(FILES
     ${CMAKE_CURRENT_BINARY_DIR}/dpnavConfig.cmake
     ${CMAKE_CURRENT_BINARY_DIR}/dpnavConfigVersion.cmake
-  DESTINATION ${DPNAV_CMAKE_DIR})
+  DESTINATION ${DPNAV_CMAKE_DIR} COMPONENT client)
+
+# `cmake --install BUILD --component client --prefix P` installs only the
+# above; tests/CI build examples/consumer against it (scripts/consumer_test.sh).
+if(DPNAV_BUILD_TESTS)
+  # (The top level enables testing after add_subdirectory(client).)
+  enable_testing()
+  add_test(NAME consumer_find_package
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/consumer_test.sh
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)
+endif()

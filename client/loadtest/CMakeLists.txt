@@ -14,4 +14,4 @@ target_compile_options(dpnav-loadtest PRIVATE ${DPNAV_WARNINGS})
 target_include_directories(dpnav-loadtest PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpnav-loadtest PRIVATE dpnav_client dpnav_core nlohmann_json::nlohmann_json
   absl::strings absl::str_format absl::synchronization absl::time Threads::Threads)
-install(TARGETS dpnav-loadtest RUNTIME DESTINATION bin)
+install(TARGETS dpnav-loadtest RUNTIME DESTINATION bin COMPONENT tools)
