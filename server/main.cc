@@ -43,7 +43,7 @@ ABSL_FLAG(int, port, 50051, "gRPC port; 0 picks a free one (see --port-file)");
 ABSL_FLAG(std::string, listen, "127.0.0.1",
           "address to listen on: 127.0.0.1 (default, loopback only), ::1, 0.0.0.0 or [::]");
 ABSL_FLAG(std::string, port_file, "",
-          "write the bound gRPC port to this file once listening (for scripts and tests)");
+          "write the bound gRPC port to this file once serving (for scripts and tests)");
 ABSL_FLAG(std::string, map_store, "",
           "directory holding registered maps (shared by replicas); empty: memory only");
 ABSL_FLAG(ByteSize, cache_bytes, ByteSize{uint64_t{1} << 30},
@@ -213,13 +213,14 @@ int main(int argc, char** argv) {
     spdlog::critical("cannot start: {}", s.ToString());
     return 1;
   }
+  if (absl::Status s = server.LoadStore(); !s.ok()) {
+    spdlog::critical("cannot load the map store: {}", s.ToString());
+    return 1;
+  }
+  // Written once serving, so a script that waits for the file can call at once.
   const std::string port_file = absl::GetFlag(FLAGS_port_file);
   if (!port_file.empty() && !WritePortFile(port_file, server.port())) {
     spdlog::critical("cannot write --port-file {}", port_file);
-    return 1;
-  }
-  if (absl::Status s = server.LoadStore(); !s.ok()) {
-    spdlog::critical("cannot load the map store: {}", s.ToString());
     return 1;
   }
   spdlog::info("serving");

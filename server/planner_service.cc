@@ -18,8 +18,12 @@ namespace dpnav::server {
 // worker that ran the job; nothing touches the Call after its Reply().
 class PlannerService::Call final : public grpc::ServerUnaryReactor {
  public:
-  Call(Metrics* metrics, absl::string_view method, grpc::CallbackServerContext* ctx)
-      : metrics_(metrics), method_(method), arrival_(absl::Now()) {
+  Call(PlannerService* service, absl::string_view method, grpc::CallbackServerContext* ctx)
+      : service_(service),
+        metrics_(service->deps_.metrics),
+        method_(method),
+        arrival_(absl::Now()) {
+    service_->calls_in_flight_.fetch_add(1);
     const auto deadline = ctx->deadline();
     deadline_ = deadline == std::chrono::system_clock::time_point::max()
                     ? absl::InfiniteFuture()
@@ -27,7 +31,11 @@ class PlannerService::Call final : public grpc::ServerUnaryReactor {
   }
 
   void OnCancel() override { cancelled_.store(true, std::memory_order_relaxed); }
-  void OnDone() override { delete this; }
+  void OnDone() override {
+    PlannerService* service = service_;
+    delete this;
+    service->calls_in_flight_.fetch_sub(1);
+  }
 
   void Reply(const grpc::Status& status) {
     const double seconds = absl::ToDoubleSeconds(absl::Now() - arrival_);
@@ -49,6 +57,7 @@ class PlannerService::Call final : public grpc::ServerUnaryReactor {
   }
 
  private:
+  PlannerService* const service_;
   Metrics* const metrics_;
   const absl::string_view method_;  // A literal.
   const absl::Time arrival_;
@@ -151,7 +160,7 @@ void PlannerService::Enqueue(WorkerPool* pool, Call* call, std::function<void()>
 grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* ctx,
                                                    const v1::PlanPathRequest* request,
                                                    v1::PlanPathResponse* response) {
-  auto* call = new Call(deps_.metrics, "PlanPath", ctx);
+  auto* call = new Call(this, "PlanPath", ctx);
   if (deps_.recorder != nullptr) deps_.recorder->Record(*request, call->arrival());
   grpc::Status s = CheckServing();
   if (s.ok()) s = ToGrpcStatus(CheckPlanPath(*request));
@@ -190,7 +199,7 @@ void PlannerService::RunPlanPath(Call* call, const v1::PlanPathRequest* request,
 grpc::ServerUnaryReactor* PlannerService::PlanPaths(grpc::CallbackServerContext* ctx,
                                                     const v1::PlanPathsRequest* request,
                                                     v1::PlanPathsResponse* response) {
-  auto* call = new Call(deps_.metrics, "PlanPaths", ctx);
+  auto* call = new Call(this, "PlanPaths", ctx);
   if (deps_.recorder != nullptr) deps_.recorder->Record(*request, call->arrival());
   grpc::Status s = CheckServing();
   if (s.ok()) s = ToGrpcStatus(CheckPlanPaths(*request, deps_.limits.max_batch));
@@ -241,7 +250,7 @@ void PlannerService::RunPlanPaths(Call* call, const v1::PlanPathsRequest* reques
 grpc::ServerUnaryReactor* PlannerService::ValidatePath(grpc::CallbackServerContext* ctx,
                                                        const v1::ValidatePathRequest* request,
                                                        v1::ValidatePathResponse* response) {
-  auto* call = new Call(deps_.metrics, "ValidatePath", ctx);
+  auto* call = new Call(this, "ValidatePath", ctx);
   grpc::Status s = CheckServing();
   if (s.ok()) s = ToGrpcStatus(CheckValidatePath(*request, deps_.limits.max_path_points));
   if (!s.ok()) {
@@ -297,7 +306,7 @@ void PlannerService::RunValidatePath(Call* call, const v1::ValidatePathRequest* 
 grpc::ServerUnaryReactor* PlannerService::Ping(grpc::CallbackServerContext* ctx,
                                                const v1::PingRequest* request,
                                                v1::PingResponse* response) {
-  auto* call = new Call(deps_.metrics, "Ping", ctx);
+  auto* call = new Call(this, "Ping", ctx);
   if (grpc::Status s = CheckServing(); !s.ok()) {
     call->Reply(s);
     return call;
@@ -317,7 +326,7 @@ grpc::ServerUnaryReactor* PlannerService::Ping(grpc::CallbackServerContext* ctx,
 grpc::ServerUnaryReactor* PlannerService::RegisterMap(grpc::CallbackServerContext* ctx,
                                                       const v1::RegisterMapRequest* request,
                                                       v1::RegisterMapResponse* response) {
-  auto* call = new Call(deps_.metrics, "RegisterMap", ctx);
+  auto* call = new Call(this, "RegisterMap", ctx);
   grpc::Status s = auth_.Check(*ctx);
   if (s.ok()) s = CheckServing();
   if (s.ok() && request->map().kind_case() == v1::Map::KIND_NOT_SET) {
@@ -362,7 +371,7 @@ void PlannerService::RunRegisterMap(Call* call, const v1::RegisterMapRequest* re
 grpc::ServerUnaryReactor* PlannerService::GetMap(grpc::CallbackServerContext* ctx,
                                                  const v1::GetMapRequest* request,
                                                  v1::GetMapResponse* response) {
-  auto* call = new Call(deps_.metrics, "GetMap", ctx);
+  auto* call = new Call(this, "GetMap", ctx);
   grpc::Status s = CheckServing();
   if (s.ok()) s = ToGrpcStatus(CheckMapId(request->map_id()));
   if (!s.ok()) {
@@ -381,7 +390,7 @@ grpc::ServerUnaryReactor* PlannerService::GetMap(grpc::CallbackServerContext* ct
 grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* ctx,
                                                    const v1::ListMapsRequest* /*request*/,
                                                    v1::ListMapsResponse* response) {
-  auto* call = new Call(deps_.metrics, "ListMaps", ctx);
+  auto* call = new Call(this, "ListMaps", ctx);
   if (grpc::Status s = CheckServing(); !s.ok()) {
     call->Reply(s);
     return call;
@@ -396,7 +405,7 @@ grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* 
 grpc::ServerUnaryReactor* PlannerService::DeleteMap(grpc::CallbackServerContext* ctx,
                                                     const v1::DeleteMapRequest* request,
                                                     v1::DeleteMapResponse* /*response*/) {
-  auto* call = new Call(deps_.metrics, "DeleteMap", ctx);
+  auto* call = new Call(this, "DeleteMap", ctx);
   grpc::Status s = auth_.Check(*ctx);
   if (s.ok()) s = CheckServing();
   if (s.ok()) s = ToGrpcStatus(CheckMapId(request->map_id()));

@@ -57,6 +57,8 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
   // checking the state, which orders the two).
   void set_server_id(std::string id) { deps_.server_id = std::move(id); }
   State state() const { return state_.load(); }
+  // RPCs of this service between arrival and OnDone (answered or not).
+  int calls_in_flight() const { return calls_in_flight_.load(); }
 
   grpc::ServerUnaryReactor* RegisterMap(grpc::CallbackServerContext* ctx,
                                         const v1::RegisterMapRequest* request,
@@ -100,6 +102,7 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
   Deps deps_;
   BearerAuth auth_;
   std::atomic<State> state_{State::kStarting};
+  std::atomic<int> calls_in_flight_{0};
 };
 
 // Conversions used by the service (exposed for tests).

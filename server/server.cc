@@ -215,19 +215,28 @@ void Server::Shutdown() {
     spdlog::info("shutting down: draining calls for up to {}",
                  absl::FormatDuration(options_.shutdown_grace));
     BeginShutdown();
-    absl::Notification drained;
-    // Past the grace, preparations in progress are stopped too (gRPC cancels
-    // the calls, which stops their planning).
-    std::thread watchdog([&] {
-      if (!drained.WaitForNotificationWithTimeout(options_.shutdown_grace)) registry_->Stop();
-    });
-    grpc_server_->Shutdown(absl::ToChronoTime(absl::Now() + options_.shutdown_grace));
-    drained.Notify();
-    watchdog.join();
+    // Drain ourselves: gRPC's Shutdown(deadline) also waits for idle client
+    // connections to go away (seconds), so it is called once our calls are
+    // done (or the grace is over), with an immediate deadline that cancels
+    // what is left and disconnects the rest.
+    const absl::Time t0 = absl::Now();
+    const absl::Time deadline = t0 + options_.shutdown_grace;
+    while (service_->calls_in_flight() > 0 && absl::Now() < deadline) {
+      absl::SleepFor(absl::Milliseconds(2));
+    }
+    if (service_->calls_in_flight() > 0) {
+      spdlog::warn("shutdown grace over: cancelling {} calls", service_->calls_in_flight());
+      registry_->Stop();  // Preparations in progress stop too.
+    }
+    grpc_server_->Shutdown(absl::ToChronoTime(absl::Now()));
+    const absl::Time t1 = absl::Now();
     plan_pool_->Shutdown();
     admin_pool_->Shutdown();
+    const absl::Time t2 = absl::Now();
     if (metrics_http_) metrics_http_->Stop();
-    spdlog::info("shut down");
+    spdlog::info("shut down (calls drained in {:.1f} ms, pools {:.1f} ms, metrics {:.1f} ms)",
+                 absl::ToDoubleMilliseconds(t1 - t0), absl::ToDoubleMilliseconds(t2 - t1),
+                 absl::ToDoubleMilliseconds(absl::Now() - t2));
   }
   absl::MutexLock lock(&mu_);
   shut_down_ = true;

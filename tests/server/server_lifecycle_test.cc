@@ -332,6 +332,9 @@ TEST(Deadline, ExpiresInTheQueueWithoutPlanning) {
   ASSERT_TRUE(late.Wait());
   EXPECT_EQ(late.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   EXPECT_EQ(server->plan_pool().GetStats().queued, 1u);  // Still waiting, server side.
+  // The server's copy of the deadline (sent as a timeout) ends a little after
+  // the client's; let it pass before the worker comes free.
+  absl::SleepFor(absl::Milliseconds(100));
   running.ctx->TryCancel();
   ASSERT_TRUE(running.Wait());
   ASSERT_TRUE(WaitFor([&] { return server->plan_pool().GetStats().expired == 1; }));
