@@ -11,6 +11,7 @@
 #include "dpnav/v1/record.pb.h"
 #include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/io/zero_copy_stream_impl_lite.h"
+#include "grpcpp/generic/generic_stub.h"
 #include "gtest/gtest.h"
 #include "tests/server/server_test_util.h"
 
@@ -62,9 +63,19 @@ TEST_F(RpcTest, RegistersEveryFormatWithFigures) {
     v1::Map map;
     const char* kind;
   };
+  v1::Map movingai = MovingAiMap("bar");
+  movingai.mutable_encoded()->set_data(
+      "type octile\nheight 3\nwidth 5\nmap\n.....\n.@@@.\n.....\n");
+  v1::Map json = RectWorldJsonMap();
+  json.set_name("json");
+  json.mutable_encoded()->set_data(
+      R"({"name": "j", "width": 50, "height": 40, "obstacles": [{"min_x": 10, "min_y": 10,
+          "max_x": 20, "max_y": 30}]})");
   const std::vector<Case> cases = {{RectWorldMap(), "rect_world"},
                                    {GridMap(), "grid"},
+                                   {movingai, "grid"},
                                    {RosMap(), "grid"},
+                                   {json, "rect_world"},
                                    {testing::RandomRectWorld(10, 5), "rect_world"}};
   std::set<std::string> ids;
   for (const Case& c : cases) {
@@ -366,6 +377,44 @@ TEST_F(RpcTest, PingEchoesDirectlyAndThroughThePool) {
     EXPECT_EQ(resp.payload(), "hello");
     EXPECT_TRUE(absl::StrContains(resp.server_id(), absl::StrCat(":", server_->port(), "/")))
         << resp.server_id();
+  }
+}
+
+TEST_F(RpcTest, ReflectionListsTheServices) {
+  // grpc.reflection.v1alpha by hand (its generated code ships inside
+  // libgrpc++_reflection only): ServerReflectionRequest{list_services = ""}
+  // is field 7, an empty string: bytes 0x3a 0x00.
+  grpc::GenericStub generic(Channel(server_->address()));
+  grpc::CompletionQueue cq;
+  auto ctx = Ctx(absl::Seconds(10));
+  auto call = generic.PrepareCall(
+      ctx.get(), "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  void* tag = nullptr;
+  bool ok = false;
+  auto step = [&] { return cq.Next(&tag, &ok) && ok; };
+  call->StartCall(reinterpret_cast<void*>(1));
+  ASSERT_TRUE(step());
+  const char request[] = {0x3a, 0x00};
+  grpc::Slice slice(request, sizeof request);
+  grpc::ByteBuffer out(&slice, 1);
+  call->Write(out, reinterpret_cast<void*>(2));
+  ASSERT_TRUE(step());
+  grpc::ByteBuffer in;
+  call->Read(&in, reinterpret_cast<void*>(3));
+  ASSERT_TRUE(step());
+  std::vector<grpc::Slice> slices;
+  ASSERT_TRUE(in.Dump(&slices).ok());
+  std::string bytes;
+  for (const auto& s : slices) bytes.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  EXPECT_TRUE(absl::StrContains(bytes, "dpnav.v1.PathPlanner"));
+  EXPECT_TRUE(absl::StrContains(bytes, "grpc.health.v1.Health"));
+  call->WritesDone(reinterpret_cast<void*>(4));
+  step();
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(5));
+  step();
+  cq.Shutdown();
+  while (cq.Next(&tag, &ok)) {
   }
 }
 
