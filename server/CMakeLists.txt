@@ -42,3 +42,6 @@ add_library(dpnav::server ALIAS dpnav_server_lib)
 add_executable(dpnav-server main.cc)
 target_compile_options(dpnav-server PRIVATE ${DPNAV_WARNINGS})
 target_link_libraries(dpnav-server PRIVATE dpnav_server_lib)
+
+include(GNUInstallDirs)
+install(TARGETS dpnav-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,3 +9,6 @@ target_compile_options(dpnav PRIVATE ${DPNAV_WARNINGS})
 target_include_directories(dpnav PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpnav PRIVATE dpnav_core nlohmann_json::nlohmann_json absl::strings
                                     absl::str_format absl::time)
+
+include(GNUInstallDirs)
+install(TARGETS dpnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
