@@ -45,3 +45,12 @@ target_link_libraries(dpnav-server PRIVATE dpnav_server_lib)
 
 include(GNUInstallDirs)
 install(TARGETS dpnav-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The process-level tests start the real binary: build it with them. (tests/
+# is configured after server/, so this runs once the whole tree is read.)
+function(dpnav_server_test_dependencies)
+  if(TARGET server_process_test)
+    add_dependencies(server_process_test dpnav-server)
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL dpnav_server_test_dependencies)
