@@ -434,8 +434,9 @@ PlanOutcome VisibilityGraph::ShortestPath(const Vec2& start, const Vec2& goal,
     const bool on_start = d.x() == 0 && d.y() == 0;
     if (!on_start && !Taut(quadrants_[q], d)) continue;
     const double g = on_start ? 0.0 : d.norm();
-    s.Push({g + h(q), g, q, kNone, !on_start});
+    s.heap.push_back({g + h(q), g, q, kNone, !on_start});  // Heapified below, in O(n).
   }
+  std::make_heap(s.heap.begin(), s.heap.end(), std::greater<SearchScratch::Item>());
 
   // A* (the Euclidean heuristic is consistent, so a node's first checked pop
   // is its shortest distance).

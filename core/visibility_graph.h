@@ -29,7 +29,7 @@ class VisibilityGraph {
   // of mutually visible nodes that are tangent at both ends. RESOURCE_EXHAUSTED
   // beyond kMaxNodes / kMaxEdges; DEADLINE_EXCEEDED / CANCELLED from `stop`.
   static constexpr size_t kMaxNodes = 30000;
-  static constexpr size_t kMaxEdges = size_t{1} << 25;  // Directed.
+  static constexpr size_t kMaxEdges = size_t{1} << 24;  // Directed (~200 MB).
   static absl::StatusOr<VisibilityGraph> Build(const Map& map, const CollisionChecker& checker,
                                                const StopCondition& stop = {});
 

@@ -5,6 +5,7 @@
 #include <queue>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/time/clock.h"
@@ -294,6 +295,36 @@ TEST(VisibilityGraphTest, CountersAndSizes) {
             PlanOutcome::kOk);
   EXPECT_GT(counters.collision_checks, 1u);
   EXPECT_GT(counters.expanded_nodes, 0u);
+}
+
+TEST(VisibilityGraphTest, ConcurrentQueriesAgreeWithSequentialOnes) {
+  // One graph, shared by threads (each has its own thread_local scratch).
+  const Map map = testing::RandomRectWorld(77, {.min_obstacles = 20, .max_obstacles = 30});
+  auto checker = MakeCollisionChecker(map);
+  auto graph = VisibilityGraph::Build(map, *checker);
+  ASSERT_TRUE(graph.ok());
+  std::mt19937_64 rng(77);
+  std::vector<std::pair<Vec2, Vec2>> queries;
+  for (int k = 0; k < 60; ++k) {
+    auto s = testing::RandomFreePoint(map, rng), t = testing::RandomFreePoint(map, rng);
+    ASSERT_TRUE(s && t);
+    queries.emplace_back(*s, *t);
+  }
+  auto run = [&](std::vector<Polyline>* out) {
+    for (const auto& [s, t] : queries) {
+      Polyline path;
+      PlanCounters counters;
+      graph->ShortestPath(s, t, *checker, {}, &path, &counters);
+      out->push_back(path);
+    }
+  };
+  std::vector<Polyline> sequential, a, b;
+  run(&sequential);
+  std::thread ta(run, &a), tb(run, &b);
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, sequential);
+  EXPECT_EQ(b, sequential);
 }
 
 // ---------------------------------------------------------------------------
