@@ -524,7 +524,7 @@ TEST(VisibilityGraphSharedTest, PaperWorldsMatchTheScenarioOptima) {
 TEST(VisibilityGraphSharedTest, MovingAiMapsMatchTheEuclideanOptima) {
   DPNAV_REQUIRE_SHARED(shared);
   const std::string dir = shared + "/maps/movingai/";
-  for (const char* name : {"room-64-64-8", "random-64-64-20", "maze-128-128-2"}) {
+  for (const char* name : {"room-64-64-8", "random-64-64-20", "maze-128-128-2", "den520d"}) {
     auto map = ReadMapFile(dir + name + ".map");
     ASSERT_TRUE(map.ok()) << map.status();
     auto optima = ReadOptimalCsv(dir + name + "-random-1.scen.optimal.csv");
