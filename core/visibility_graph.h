@@ -1,8 +1,9 @@
 // The exact visibility graph (the paper's V-graph baseline): nodes are the
 // obstacles' convex corners (for grids, the convex corners of blocked
-// regions), arcs join mutually visible nodes. Per query only the start's and
-// goal's visibility is computed, then A* with the Euclidean heuristic.
-// The result is the exact Euclidean shortest path under core/collision.h.
+// regions), arcs join mutually visible nodes that are tangent at both ends.
+// Per query only the start's and goal's edges are added (tested lazily, when
+// A* with the Euclidean heuristic reaches them). The result is the exact
+// Euclidean shortest path under core/collision.h.
 //
 // Immutable after Build(); ShortestPath is const and thread-safe.
 #ifndef DPNAV_CORE_VISIBILITY_GRAPH_H_
