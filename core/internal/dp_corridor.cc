@@ -126,29 +126,30 @@ bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& 
       return f > o.f || (f == o.f && (to > o.to || (to == o.to && from > o.from)));
     }
   };
-  // Boxes (rect worlds) that blocked an edge at each node: tried first on
-  // the node's later edges, which they often block too.
+  // Obstacle boxes (rect worlds: a box; grids: a straight run of blocked
+  // cells) that blocked an edge at each node: tried first on the node's
+  // later edges, which they often block too. A segment entering such a box's
+  // open interior is certainly not free.
   const bool rect = view != nullptr && view->is_rect();
   const bool grid = view != nullptr && view->is_grid();
-  constexpr int kBlockers = 6;
-  std::vector<int> blockers(rect ? static_cast<size_t>(n) * kBlockers : 0, -1);
+  constexpr int kBlockers = 4;
+  std::vector<Box> blockers(view != nullptr ? static_cast<size_t>(n) * kBlockers : 0);
+  std::vector<uint8_t> num_blockers(view != nullptr ? static_cast<size_t>(n) : 0, 0);
   auto blocked_by_known = [&](int v, int w, const Vec2& a, const Vec2& b) {
     for (int node : {v, w}) {
-      const int* list = blockers.data() + static_cast<size_t>(node) * kBlockers;
-      for (int k = 0; k < kBlockers && list[k] >= 0; ++k) {
-        if (view->EntersBox(list[k], a, b)) return true;
+      const Box* list = blockers.data() + static_cast<size_t>(node) * kBlockers;
+      for (int k = 0; k < num_blockers[static_cast<size_t>(node)]; ++k) {
+        if (SegmentEntersOpenBox(a, b, list[k])) return true;
       }
     }
     return false;
   };
-  auto remember = [&](int node, int box) {
-    int* list = blockers.data() + static_cast<size_t>(node) * kBlockers;
-    for (int k = 0; k < kBlockers; ++k) {
-      if (list[k] == box) return;
-      if (list[k] < 0) {
-        list[k] = box;
-        return;
-      }
+  auto remember = [&](int node, const Box& box) {
+    Box* list = blockers.data() + static_cast<size_t>(node) * kBlockers;
+    uint8_t& count = num_blockers[static_cast<size_t>(node)];
+    if (count < kBlockers) {
+      list[count++] = box;
+      return;
     }
     // Full: the newest replaces the oldest.
     std::move(list + 1, list + kBlockers, list);
@@ -222,21 +223,28 @@ bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& 
     heap.pop_back();
     if (closed[static_cast<size_t>(e.to)]) continue;
     const Vec2 a(xs[e.from], ys[e.from]), b(xs[e.to], ys[e.to]);
-    if (rect ? blocked_by_known(e.from, e.to, a, b) : (grid && view->SurelyBlocked(a, b))) {
+    Box blocker;
+    if (view != nullptr && blocked_by_known(e.from, e.to, a, b)) {
       ++stats->quick_rejects;
+      continue;
+    }
+    if (grid && view->SurelyBlocked(a, b, &blocker)) {
+      ++stats->quick_rejects;
+      remember(e.from, blocker);
+      remember(e.to, blocker);
       continue;
     }
     if (++checks > max_checks) break;
     // Grids: the view's faster copy of the checker's test.
-    const bool free = grid ? view->SegmentFree(a, b) : checker.SegmentFree(a, b);
+    bool found_blocker = false;
+    const bool free = grid   ? view->SegmentFree(a, b, &blocker, &found_blocker)
+                      : rect ? view->SegmentFree(a, b, &blocker, &found_blocker)
+                             : checker.SegmentFree(a, b);
     if (!free) {
       ++stats->failed;
-      if (rect) {
-        const int box = view->BlockingBox(a, b);
-        if (box >= 0) {
-          remember(e.from, box);
-          remember(e.to, box);
-        }
+      if (found_blocker) {
+        remember(e.from, blocker);
+        remember(e.to, blocker);
       }
       continue;
     }

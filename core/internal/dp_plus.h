@@ -17,16 +17,16 @@ namespace dpnav::internal {
 struct DpPlusTuning {
   // Global step: at most this many corners (those with the smallest
   // |s - q| + |q - g|) and this many segment tests; 0 disables the step.
-  int global_corners = 400;
-  uint64_t global_checks = 400;
-  uint64_t global_relaxations = 200000;
+  int global_corners = 600;
+  uint64_t global_checks = 1500;
+  uint64_t global_relaxations = 250000;
   double global_weight = 1.0;  // Weighted A* (see CorridorSearch).
   // Local step, around the current path, when the global step had to drop
   // corners: radius in DP cells (DpOptions::cell_size), rounds and tests.
   double local_radius_cells = 4;
   int local_rounds = 1;
-  uint64_t local_checks = 200;
-  uint64_t local_relaxations = 50000;
+  uint64_t local_checks = 300;
+  uint64_t local_relaxations = 60000;
 };
 
 // Same contract as RefineDpPlus.

@@ -520,8 +520,36 @@ bool ObstacleView::GridPointFree(double u, double v) const {
   return !g.Blocked(static_cast<int>(FloorNonNeg(u)), static_cast<int>(FloorNonNeg(v)));
 }
 
-bool ObstacleView::SegmentFree(const Vec2& a, const Vec2& b) const {
-  if (grid_ == nullptr) return rect_ != nullptr && rect_->SegmentFree(a, b);
+Box ObstacleView::RunBox(int i, int j) const {
+  const OccupancyGrid& g = grid_->grid();
+  constexpr int kCap = 64;
+  int l = i, r = i, d = j, u = j;
+  while (i - l < kCap && l > 0 && g.Blocked(l - 1, j)) --l;
+  while (r - i < kCap && r + 1 < g.width && g.Blocked(r + 1, j)) ++r;
+  while (j - d < kCap && d > 0 && g.Blocked(i, d - 1)) --d;
+  while (u - j < kCap && u + 1 < g.height && g.Blocked(i, u + 1)) ++u;
+  Box cells =
+      r - l >= u - d ? Box{Vec2(l, j), Vec2(r + 1, j + 1)} : Box{Vec2(i, d), Vec2(i + 1, u + 1)};
+  // Shrunk by a hair so rounding can never make it reach a free point.
+  const double eps = 1e-9;
+  return Box{g.origin + (cells.min + Vec2(eps, eps)) * g.resolution,
+             g.origin + (cells.max - Vec2(eps, eps)) * g.resolution};
+}
+
+bool ObstacleView::SegmentFree(const Vec2& a, const Vec2& b, Box* blocker, bool* found) const {
+  if (found != nullptr) *found = false;
+  if (rect_ != nullptr) {
+    if (rect_->SegmentFree(a, b)) return true;
+    if (blocker != nullptr) {
+      const int k = BlockingBox(a, b);
+      if (k >= 0) {
+        *blocker = boxes_[static_cast<size_t>(k)];
+        if (found != nullptr) *found = true;
+      }
+    }
+    return false;
+  }
+  if (grid_ == nullptr) return false;
   if (!grid_->Inside(a) || !grid_->Inside(b)) return false;
   const OccupancyGrid& g = grid_->grid();
   // Divisions as in the checker, so the rounding is the same.
@@ -563,7 +591,14 @@ bool ObstacleView::SegmentFree(const Vec2& a, const Vec2& b) const {
       const double u = qa.x() + du * tm, v = qa.y() + dv * tm;
       if (off_lines(u) && off_lines(v)) {
         const int i = static_cast<int>(u), j = static_cast<int>(v);
-        if (i >= W || j >= H || cells[static_cast<size_t>(j) * W + i] != 0) return false;
+        if (i >= W || j >= H) return false;
+        if (cells[static_cast<size_t>(j) * W + i] != 0) {
+          if (blocker != nullptr) {
+            *blocker = RunBox(i, j);
+            if (found != nullptr) *found = true;
+          }
+          return false;
+        }
       } else if (!GridPointFree(u, v)) {
         return false;
       }
@@ -581,7 +616,7 @@ bool ObstacleView::SegmentFree(const Vec2& a, const Vec2& b) const {
   return true;
 }
 
-bool ObstacleView::SurelyBlocked(const Vec2& a, const Vec2& b) const {
+bool ObstacleView::SurelyBlocked(const Vec2& a, const Vec2& b, Box* blocker) const {
   if (grid_ == nullptr) return false;
   const OccupancyGrid& g = grid_->grid();
   const double inv = 1.0 / g.resolution;
@@ -601,7 +636,10 @@ bool ObstacleView::SurelyBlocked(const Vec2& a, const Vec2& b) const {
       const int i = static_cast<int>(u), j = static_cast<int>(v);
       // Only points clearly inside a cell count (not on its boundary).
       if (u - i < 1e-6 || i + 1 - u < 1e-6 || v - j < 1e-6 || j + 1 - v < 1e-6) continue;
-      if (cells[static_cast<size_t>(j) * g.width + i] != 0) return true;
+      if (cells[static_cast<size_t>(j) * g.width + i] != 0) {
+        if (blocker != nullptr) *blocker = RunBox(i, j);
+        return true;
+      }
     }
   }
   return false;

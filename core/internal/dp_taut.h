@@ -61,7 +61,9 @@ class ObstacleView {
   // True when a sample point of a-b lies strictly inside a blocked grid cell
   // (then the segment is certainly not free; false says nothing). Grids
   // only; a few cell lookups instead of a full traversal.
-  bool SurelyBlocked(const Vec2& a, const Vec2& b) const;
+  // With `blocker`, also the run of blocked cells holding that sample (its
+  // open interior is blocked).
+  bool SurelyBlocked(const Vec2& a, const Vec2& b, Box* blocker = nullptr) const;
 
   // Rect worlds: the index of a focused box whose open interior a-b enters,
   // or -1; and the test against one such box (the primitive the checker
@@ -76,7 +78,11 @@ class ObstacleView {
   // walk over the cell-line crossings with the same tolerance), written for
   // speed; dp_plus uses it inside its search and confirms the final path with
   // the checker itself. Rect worlds: the checker's answer.
-  bool SegmentFree(const Vec2& a, const Vec2& b) const;
+  // When the answer is no and an obstacle box that the segment enters is
+  // known (rect worlds: the box; grids: the run of blocked cells it passes
+  // through), it is written to *blocker and *found set.
+  bool SegmentFree(const Vec2& a, const Vec2& b, Box* blocker = nullptr,
+                   bool* found = nullptr) const;
   bool is_grid() const { return grid_ != nullptr; }
 
   // Cells (grids) or boxes (rect worlds) looked at so far: a cost measure.
@@ -96,6 +102,9 @@ class ObstacleView {
                             std::vector<Corner>* out) const;
 
   bool GridPointFree(double u, double v) const;
+  // The longer of the horizontal and vertical runs of blocked cells through
+  // cell (i, j) (capped), shrunk a hair, in world coordinates.
+  Box RunBox(int i, int j) const;
 
   const RectCollisionChecker* rect_ = nullptr;
   const GridCollisionChecker* grid_ = nullptr;

@@ -2,14 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <queue>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "core/collision.h"
 #include "core/internal/dp_taut.h"
+#include "core/map_io.h"
+#include "core/planner.h"
+#include "core/prepared_map.h"
+#include "core/scenario.h"
 #include "gtest/gtest.h"
+#include "testing/brute_force.h"
+#include "testing/test_support.h"
 
 namespace dpnav {
 namespace {
@@ -383,6 +392,107 @@ TEST(ObstacleViewTest, GridSegmentTestMatchesTheChecker) {
   }
   EXPECT_GT(free_seen, 10000);
   EXPECT_GT(blocked_seen, 10000);
+}
+
+}  // namespace
+}  // namespace dpnav
+
+namespace dpnav {
+namespace {
+
+// Length ratios to the optimum of one planner on a map's first queries;
+// every path is checked by the independent brute-force validator.
+struct Quality {
+  int paths = 0;
+  int failed = 0;
+  double sum = 0;
+  double max = 0;
+  double mean() const { return paths > 0 ? sum / paths : 0; }
+};
+
+void Evaluate(const std::string& map_path, const std::string& scen_path, size_t limit,
+              PlannerKind planner, Quality* q) {
+  auto map = ReadMapFile(map_path);
+  ASSERT_TRUE(map.ok()) << map.status();
+  auto format = MapFormatFromPath(map_path);
+  ASSERT_TRUE(format.ok());
+  auto scen = ReadScenarioFile(scen_path);
+  ASSERT_TRUE(scen.ok()) << scen.status();
+  std::vector<OptimalEntry> optimal;
+  if (*format == MapFormat::kMovingAi) {
+    auto csv = ReadOptimalCsv(scen_path + ".optimal.csv");
+    ASSERT_TRUE(csv.ok()) << csv.status();
+    optimal = *csv;
+  }
+  auto prepared = PreparedMap::Create(*map, PrepareOptions{});
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  for (size_t k = 0; k < scen->size() && k < limit; ++k) {
+    const auto [s, g] = QueryPoints(*format, (*scen)[k]);
+    const double best = *format == MapFormat::kMovingAi ? optimal[k].optimal : (*scen)[k].optimal;
+    PlanRequest req;
+    req.start = s;
+    req.goal = g;
+    req.planner = planner;
+    const PlanResult r = Plan(**prepared, req);
+    if (!r.ok()) {
+      ++q->failed;
+      continue;
+    }
+    ASSERT_TRUE(testing::IsValidPath((*prepared)->map(), r.path).ok())
+        << map_path << " query " << k;
+    ASSERT_EQ(r.path.front(), s);
+    ASSERT_EQ(r.path.back(), g);
+    ASSERT_GE(r.length, best * (1 - 1e-7)) << map_path << " query " << k;
+    const double ratio = r.length / best;
+    ++q->paths;
+    q->sum += ratio;
+    q->max = std::max(q->max, ratio);
+  }
+}
+
+TEST(DpPlusQualityTest, PaperWorldsWithinTargets) {
+  DPNAV_REQUIRE_SHARED(shared);
+  Quality plus, paper;
+  for (int obstacles : {5, 10, 20, 35, 55, 80, 110, 145, 185, 230}) {
+    const std::string base = absl::StrCat(shared, "/worlds/paper/rect-",
+                                          obstacles < 10    ? "00"
+                                          : obstacles < 100 ? "0"
+                                                            : "",
+                                          obstacles, "-s2026");
+    Evaluate(base + ".json", base + ".scen", 10, PlannerKind::kDpPlus, &plus);
+    Evaluate(base + ".json", base + ".scen", 10, PlannerKind::kDp, &paper);
+  }
+  EXPECT_EQ(plus.failed, 0);
+  EXPECT_EQ(plus.paths, 100);
+  EXPECT_LE(plus.mean(), 1.003);
+  EXPECT_LE(plus.max, 1.02);
+  // The paper's DP is reported, not held to the targets.
+  EXPECT_EQ(paper.paths, 100);
+  std::printf("paper worlds: dp_plus mean %.5f max %.4f; dp mean %.5f max %.4f\n", plus.mean(),
+              plus.max, paper.mean(), paper.max);
+}
+
+TEST(DpPlusQualityTest, MovingAiMapsWithinTargets) {
+  DPNAV_REQUIRE_SHARED(shared);
+  const std::string dir = shared + "/maps/movingai/";
+  struct Case {
+    const char* map;
+    const char* scen;
+    size_t limit;
+  };
+  // A few small and mid-sized maps (the full evaluation is in the benchmark
+  // and bench/README.md).
+  for (const Case& c : {Case{"room-64-64-8.map", "room-64-64-8-random-1.scen", 60},
+                        Case{"random-64-64-20.map", "random-64-64-20-random-1.scen", 60},
+                        Case{"den520d.map", "den520d-random-1.scen", 40},
+                        Case{"ht_chantry.map", "ht_chantry-random-1.scen", 40}}) {
+    Quality q;
+    Evaluate(dir + c.map, dir + c.scen, c.limit, PlannerKind::kDpPlus, &q);
+    EXPECT_EQ(q.failed, 0) << c.map;
+    EXPECT_LE(q.mean(), 1.003) << c.map;
+    EXPECT_LE(q.max, 1.02) << c.map;
+    std::printf("%s: dp_plus mean %.5f max %.4f over %d\n", c.map, q.mean(), q.max, q.paths);
+  }
 }
 
 }  // namespace
