@@ -405,7 +405,8 @@ TEST(ClientRoundRobinTest, SpreadsCallsOverEveryAddress) {
   ASSERT_NE(b, nullptr);
   auto client = Connect(absl::StrCat("ipv4:127.0.0.1:", a->port(), ",127.0.0.1:", b->port()));
   std::set<std::string> replicas;
-  for (int i = 0; i < 20; ++i) {
+  // (Connections come up one by one: ping until both answered, boundedly.)
+  for (int i = 0; i < 3000 && replicas.size() < 2; ++i) {
     auto pong = client->Ping();
     ASSERT_TRUE(pong.ok()) << pong.status();
     replicas.insert(pong->server_id());
@@ -417,7 +418,7 @@ TEST(ClientRoundRobinTest, SpreadsCallsOverEveryAddress) {
   auto sticky =
       Connect(absl::StrCat("ipv4:127.0.0.1:", a->port(), ",127.0.0.1:", b->port()), first);
   std::set<std::string> one;
-  for (int i = 0; i < 10; ++i) one.insert(sticky->Ping()->server_id());
+  for (int i = 0; i < 50; ++i) one.insert(sticky->Ping()->server_id());
   EXPECT_EQ(one.size(), 1u);
 }
 

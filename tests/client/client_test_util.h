@@ -160,15 +160,15 @@ inline bool WaitServing(const std::string& target, std::chrono::milliseconds tim
 // A dpnav-server child process on 127.0.0.1 with a free port.
 class ServerProcess {
  public:
-  // Extra flags after --port 0 --port-file ...; waits until SERVING.
-  static std::unique_ptr<ServerProcess> Start(const std::vector<std::string>& flags,
-                                              const std::string& log_path = "") {
+  // Extra flags after --port PORT (0: a free one) --port-file ...; waits
+  // until SERVING.
+  static std::unique_ptr<ServerProcess> Start(const std::vector<std::string>& flags, int port = 0) {
     auto server = std::unique_ptr<ServerProcess>(new ServerProcess());
     const std::string port_file = server->dir_.File("port");
-    std::vector<std::string> argv = {ServerBinary(), "--port",    "0", "--port-file",
-                                     port_file,      "--workers", "2"};
+    std::vector<std::string> argv = {
+        ServerBinary(), "--port", absl::StrCat(port), "--port-file", port_file, "--workers", "2"};
     argv.insert(argv.end(), flags.begin(), flags.end());
-    server->pid_ = Spawn(argv, "", log_path.empty() ? server->dir_.File("log") : log_path);
+    server->pid_ = Spawn(argv, "", server->dir_.File("log"));
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     while (std::chrono::steady_clock::now() < end) {
       std::string text = ReadWholeFile(port_file);

@@ -3,7 +3,8 @@
 // and round robin. A map registered through one replica is planned on by all
 // of them, calls spread over all three, and when one replica is killed
 // (SIGKILL) in the middle of a bounded load, gRPC's retries (the client's
-// service config) keep the failures of idempotent calls at zero.
+// service config) keep the failures of idempotent calls at zero. Also issue
+// 6's restart fault: a server killed and restarted on its port under load.
 #include <atomic>
 #include <fstream>
 #include <set>
@@ -46,6 +47,82 @@ std::unique_ptr<Client> Connect(const std::string& target) {
   return client.ok() ? *std::move(client) : nullptr;
 }
 
+constexpr int kCalls = 1500;
+constexpr int kInFlight = 32;
+
+struct LoadResult {
+  int ok = 0;
+  int done_after_event = 0;
+  std::vector<std::string> errors;
+};
+
+// `kCalls` idempotent calls (PlanPath twice as often as ValidatePath),
+// `kInFlight` at a time; `event` runs on this thread once a third are done.
+LoadResult RunLoad(Client& client, const std::string& id, const std::vector<Query>& queries,
+                   const std::function<void()>& event) {
+  std::atomic<int> next{0}, done{0}, ok{0}, done_after_event{0};
+  std::atomic<bool> happened{false};
+  absl::Notification third, all_done;
+  absl::Mutex errors_mu;
+  std::vector<std::string> errors;
+  auto request = [&](int k) {
+    v1::PlanPathRequest r;
+    r.set_map_id(id);
+    const Query& q = queries[static_cast<size_t>(k) % queries.size()];
+    r.mutable_start()->set_x(q.sx);
+    r.mutable_start()->set_y(q.sy);
+    r.mutable_goal()->set_x(q.gx);
+    r.mutable_goal()->set_y(q.gy);
+    return r;
+  };
+  std::function<void()> issue;
+  auto finish = [&](const absl::Status& s) {
+    if (s.ok()) {
+      ok.fetch_add(1);
+    } else {
+      absl::MutexLock lock(&errors_mu);
+      errors.push_back(s.ToString());
+    }
+    if (happened.load()) done_after_event.fetch_add(1);
+    const int n = done.fetch_add(1) + 1;
+    if (n == kCalls / 3) third.Notify();
+    issue();
+    // Last: the locals may go away once this is seen.
+    if (n == kCalls) all_done.Notify();
+  };
+  issue = [&] {
+    const int i = next.fetch_add(1);
+    if (i >= kCalls) return;
+    if (i % 3 != 2) {
+      client.PlanPathAsync(request(i), [&](absl::StatusOr<v1::PlanPathResponse> r) {
+        absl::Status s = r.status();
+        if (r.ok() && r->outcome() != v1::OUTCOME_OK) s = absl::InternalError(r->message());
+        finish(s);
+      });
+      return;
+    }
+    v1::ValidatePathRequest v;
+    v.set_map_id(id);
+    v.add_path()->set_x(queries[0].sx);
+    v.mutable_path(0)->set_y(queries[0].sy);
+    v.add_path()->set_x(queries[0].sx);
+    v.mutable_path(1)->set_y(queries[0].sy + 1);
+    client.ValidatePathAsync(
+        v, [&](absl::StatusOr<v1::ValidatePathResponse> r) { finish(r.status()); });
+  };
+  for (int w = 0; w < kInFlight; ++w) issue();
+  EXPECT_TRUE(third.WaitForNotificationWithTimeout(absl::Seconds(60)));
+  happened = true;
+  event();
+  EXPECT_TRUE(all_done.WaitForNotificationWithTimeout(absl::Seconds(90)));
+  LoadResult result;
+  result.ok = ok.load();
+  result.done_after_event = done_after_event.load();
+  absl::MutexLock lock(&errors_mu);
+  result.errors = errors;
+  return result;
+}
+
 TEST(ReplicaTest, RoundRobinOverThreeReplicasAndAKilledOneCostsNoIdempotentCall) {
   TempDir store;
   std::vector<std::unique_ptr<ServerProcess>> replicas;
@@ -83,81 +160,25 @@ TEST(ReplicaTest, RoundRobinOverThreeReplicasAndAKilledOneCostsNoIdempotentCall)
 
   auto client = Connect(target);
   std::set<std::string> answered_by;
-  for (int i = 0; i < 30; ++i) {
+  // (Connections come up one by one: ping until all answered, boundedly.)
+  for (int i = 0; i < 3000 && answered_by.size() < 3; ++i) {
     auto pong = client->Ping();
     ASSERT_TRUE(pong.ok()) << pong.status();
     answered_by.insert(pong->server_id());
   }
   EXPECT_EQ(answered_by.size(), 3u) << "round robin reaches every replica";
 
-  // A bounded closed-loop load of idempotent calls (PlanPath, ValidatePath,
-  // GetMap), 32 in flight; replica 1 is killed a third of the way through.
-  constexpr int kCalls = 1500;
-  constexpr int kInFlight = 32;
-  std::atomic<int> next{0}, done{0}, ok{0};
-  std::atomic<int> done_after_kill{0};
-  std::atomic<bool> killed{false};
-  absl::Notification third, all_done;
-  absl::Mutex errors_mu;
-  std::vector<std::string> errors;
-  std::function<void()> issue;
-  auto finish = [&](const absl::Status& s) {
-    if (s.ok()) {
-      ok.fetch_add(1);
-    } else {
-      absl::MutexLock lock(&errors_mu);
-      errors.push_back(s.ToString());
-    }
-    if (killed.load()) done_after_kill.fetch_add(1);
-    const int n = done.fetch_add(1) + 1;
-    if (n == kCalls / 3) third.Notify();
-    issue();
-    // Last: the test's locals may go away once this is seen.
-    if (n == kCalls) all_done.Notify();
-  };
-  issue = [&] {
-    const int i = next.fetch_add(1);
-    if (i >= kCalls) return;
-    switch (i % 3) {
-      case 0:
-      case 1:
-        client->PlanPathAsync(request(static_cast<size_t>(i)),
-                              [&](absl::StatusOr<v1::PlanPathResponse> r) {
-                                absl::Status s = r.status();
-                                if (r.ok() && r->outcome() != v1::OUTCOME_OK) {
-                                  s = absl::InternalError(r->message());
-                                }
-                                finish(s);
-                              });
-        break;
-      default: {
-        v1::ValidatePathRequest v;
-        v.set_map_id(id);
-        v.add_path()->set_x(queries[0].sx);
-        v.mutable_path(0)->set_y(queries[0].sy);
-        v.add_path()->set_x(queries[0].sx);
-        v.mutable_path(1)->set_y(queries[0].sy + 1);
-        client->ValidatePathAsync(
-            v, [&](absl::StatusOr<v1::ValidatePathResponse> r) { finish(r.status()); });
-        break;
-      }
-    }
-  };
-  for (int w = 0; w < kInFlight; ++w) issue();
-  ASSERT_TRUE(third.WaitForNotificationWithTimeout(absl::Seconds(60)));
-  killed = true;
-  replicas[1]->Kill();
-  ASSERT_TRUE(all_done.WaitForNotificationWithTimeout(absl::Seconds(90)));
-  {
-    absl::MutexLock lock(&errors_mu);
-    EXPECT_TRUE(errors.empty()) << errors.size() << " failed, first: " << errors.front();
-  }
-  EXPECT_EQ(ok.load(), kCalls);
-  EXPECT_GT(done_after_kill.load(), kCalls / 2);
+  // A bounded closed-loop load of idempotent calls; replica 1 is killed a
+  // third of the way through.
+  LoadResult load = RunLoad(*client, id, queries, [&] { replicas[1]->Kill(); });
+  EXPECT_TRUE(load.errors.empty())
+      << load.errors.size() << " failed, first: " << load.errors.front();
+  EXPECT_EQ(load.ok, kCalls);
+  EXPECT_GT(load.done_after_event, kCalls / 2);
 
   // The survivors keep answering and still share the work.
   answered_by.clear();
-  for (int i = 0; i < 20; ++i) {
+  for (int i = 0; i < 3000 && (i < 50 || answered_by.size() < 2); ++i) {
     auto pong = client->Ping();
     ASSERT_TRUE(pong.ok()) << pong.status();
     answered_by.insert(pong->server_id());
@@ -165,6 +186,37 @@ TEST(ReplicaTest, RoundRobinOverThreeReplicasAndAKilledOneCostsNoIdempotentCall)
   EXPECT_EQ(answered_by.size(), 2u);
   auto info = client->GetMap(id);
   EXPECT_TRUE(info.ok()) << info.status();
+}
+
+// Issue 6's restart fault: one server with a store is killed (SIGKILL) under
+// load and started again on the same port; with wait_for_ready and the
+// retries every idempotent call ends OK.
+TEST(RestartTest, ALoadThroughAServerRestartLosesNoIdempotentCall) {
+  TempDir store;
+  auto server = ServerProcess::Start({"--map-store", store.path()});
+  ASSERT_NE(server, nullptr);
+  const int port = server->port();
+  ClientOptions options;
+  options.target = server->address();
+  options.default_deadline = absl::Seconds(30);
+  options.wait_for_ready = true;
+  auto client = Client::Create(options);
+  ASSERT_TRUE(client.ok()) << client.status();
+  const auto queries = ReadScen(SourcePath("examples/maps/warehouse.scen"));
+  auto reg = (*client)->RegisterMapFile(SourcePath("examples/maps/warehouse.json"));
+  ASSERT_TRUE(reg.ok()) << reg.status();
+  std::unique_ptr<ServerProcess> restarted;
+  LoadResult load = RunLoad(**client, reg->map_id(), queries, [&] {
+    server->Kill();
+    restarted = ServerProcess::Start({"--map-store", store.path()}, port);
+  });
+  ASSERT_NE(restarted, nullptr) << "the server did not restart on port " << port;
+  EXPECT_TRUE(load.errors.empty())
+      << load.errors.size() << " failed, first: " << load.errors.front();
+  EXPECT_EQ(load.ok, kCalls);
+  EXPECT_GT(load.done_after_event, kCalls / 2);
+  // The map came back from the store, not from a re-registration.
+  EXPECT_EQ((*client)->stats().reregistrations, 0);
 }
 
 }  // namespace

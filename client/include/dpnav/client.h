@@ -110,8 +110,8 @@ const char* HealthStatusName(HealthStatus status);
 
 // Counters of one Client (a snapshot).
 struct ClientStats {
-  int64_t calls_started = 0;
-  int64_t in_flight = 0;
+  int64_t calls_started = 0;  // Async calls (blocking ones are not counted).
+  int64_t in_flight = 0;      // Async calls whose callback has not returned.
   int64_t reregistrations = 0;  // RegisterMap calls made after a NOT_FOUND.
   int64_t remembered_maps = 0;
 };
