@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <utility>
@@ -78,6 +79,24 @@ void SimplifyChain(PointFn pt, uint32_t n, double eps, const CollisionChecker& c
       }
     }
     keep->push_back(b);
+  }
+}
+
+// Calls f(k) for every nonzero byte of v, in order, skipping zero words.
+template <class F>
+void ForEachNonZero(const std::vector<uint8_t>& v, F f) {
+  const size_t n = v.size();
+  size_t k = 0;
+  for (; k + 8 <= n; k += 8) {
+    uint64_t word;
+    std::memcpy(&word, &v[k], 8);
+    if (word == 0) continue;
+    for (size_t b = 0; b < 8; ++b) {
+      if (v[k + b]) f(k + b);
+    }
+  }
+  for (; k < n; ++k) {
+    if (v[k]) f(k);
   }
 }
 
@@ -402,12 +421,16 @@ struct SkeletonGraph::VirtualEdge {
 };
 
 struct SkeletonGraph::QueryScratch {
-  std::vector<double> g;
-  std::vector<uint32_t> parent;
-  std::vector<int32_t> parent_edge;
-  std::vector<uint32_t> stamp;
-  std::vector<uint32_t> closed;
-  std::vector<uint32_t> goal_mark;
+  // Per search node, valid when stamp == gen.
+  struct Node {
+    double g = 0;
+    uint32_t parent = 0;
+    int32_t edge = 0;  // >= 0 arc id; < 0: -1 - virtual edge index.
+    uint32_t stamp = 0;
+    uint32_t closed = 0;     // == gen once expanded.
+    uint32_t goal_mark = 0;  // == gen when it has virtual edges to the goal.
+  };
+  std::vector<Node> nodes;
   uint32_t gen = 0;
   std::vector<std::pair<double, uint32_t>> heap;
   std::vector<Attachment> start_att, goal_att;
@@ -416,18 +439,9 @@ struct SkeletonGraph::QueryScratch {
   std::vector<std::pair<uint32_t, int32_t>> route;  // (node, edge), start to goal.
 
   void Prepare(size_t n) {
-    if (g.size() < n) {
-      g.resize(n);
-      parent.resize(n);
-      parent_edge.resize(n);
-      stamp.resize(n, 0);
-      closed.resize(n, 0);
-      goal_mark.resize(n, 0);
-    }
+    if (nodes.size() < n) nodes.resize(n);
     if (++gen == 0) {  // Wrapped: forget every old stamp.
-      std::fill(stamp.begin(), stamp.end(), 0);
-      std::fill(closed.begin(), closed.end(), 0);
-      std::fill(goal_mark.begin(), goal_mark.end(), 0);
+      for (Node& x : nodes) x.stamp = x.closed = x.goal_mark = 0;
       gen = 1;
     }
   }
@@ -471,8 +485,7 @@ absl::StatusOr<SkeletonGraph> SkeletonGraph::Build(const Raster& free_raster,
 
   // 1. Thinning.
   const absl::Time t0 = absl::Now();
-  std::vector<uint8_t> px(r.free.size());
-  for (size_t k = 0; k < px.size(); ++k) px[k] = r.free[k] ? 1 : 0;
+  std::vector<uint8_t> px = r.free;
   ThinningOptions topt;
   topt.diagonal_pinch_blocked = r.diagonal_pinch_blocked;
   ThinningStats tstats;
@@ -485,9 +498,7 @@ absl::StatusOr<SkeletonGraph> SkeletonGraph::Build(const Raster& free_raster,
 
   // 2. Vertices and arcs of the pixel skeleton, spurs pruned.
   std::vector<uint32_t> skeleton;
-  for (uint32_t c = 0; c < px.size(); ++c) {
-    if (px[c]) skeleton.push_back(c);
-  }
+  ForEachNonZero(px, [&](size_t c) { skeleton.push_back(static_cast<uint32_t>(c)); });
   st.skeleton_pixels = skeleton.size();
   PixelSkeleton sk(r, std::move(px));
   PixelGraph pg = Trace(sk, skeleton);
@@ -544,12 +555,13 @@ absl::StatusOr<SkeletonGraph> SkeletonGraph::Build(const Raster& free_raster,
     if (a.to != a.from) ++sg.adj_start_[a.to + 1];
   }
   for (size_t v = 0; v < nv; ++v) sg.adj_start_[v + 1] += sg.adj_start_[v];
-  sg.adj_arcs_.resize(sg.adj_start_[nv]);
+  sg.adj_.resize(sg.adj_start_[nv]);
   {
     std::vector<uint32_t> fill(sg.adj_start_.begin(), sg.adj_start_.end() - 1);
     for (uint32_t a = 0; a < sg.arcs_.size(); ++a) {
-      sg.adj_arcs_[fill[sg.arcs_[a].from]++] = a;
-      if (sg.arcs_[a].to != sg.arcs_[a].from) sg.adj_arcs_[fill[sg.arcs_[a].to]++] = a;
+      const Arc& arc = sg.arcs_[a];
+      sg.adj_[fill[arc.from]++] = AdjEntry{arc.length, arc.to, a};
+      if (arc.to != arc.from) sg.adj_[fill[arc.to]++] = AdjEntry{arc.length, arc.from, a};
     }
   }
 
@@ -558,6 +570,7 @@ absl::StatusOr<SkeletonGraph> SkeletonGraph::Build(const Raster& free_raster,
   sg.blocks_y_ = (r.height + kBlock - 1) / kBlock;
   const size_t nblocks = static_cast<size_t>(sg.blocks_x_) * sg.blocks_y_;
   std::vector<std::pair<uint32_t, IndexEntry>> items;  // (block, entry).
+  const uint32_t W = static_cast<uint32_t>(r.width);
   auto block_of = [&](uint32_t cell) {
     const uint32_t i = cell % static_cast<uint32_t>(r.width);
     const uint32_t j = cell / static_cast<uint32_t>(r.width);
@@ -568,14 +581,14 @@ absl::StatusOr<SkeletonGraph> SkeletonGraph::Build(const Raster& free_raster,
       const uint32_t c = sg.chain_cells_[k];
       if (sk[c] & kIndexed) continue;
       sk[c] |= kIndexed;
-      items.push_back({block_of(c), IndexEntry{a, k - sg.chain_start_[a], c}});
+      items.push_back({block_of(c), IndexEntry{a, k - sg.chain_start_[a], c % W, c / W}});
     }
   }
   for (uint32_t v = 0; v < pg.vertex_cell.size(); ++v) {
     if (!vertex_alive[v] || has_arc[new_id[v]]) continue;
     const uint32_t c = pg.vertex_cell[v];
     sk[c] |= kIndexed;
-    items.push_back({block_of(c), IndexEntry{kLoneVertex | new_id[v], 0, c}});
+    items.push_back({block_of(c), IndexEntry{kLoneVertex | new_id[v], 0, c % W, c / W}});
   }
   sg.block_start_.assign(nblocks + 1, 0);
   for (const auto& it : items) ++sg.block_start_[it.first + 1];
@@ -588,11 +601,21 @@ absl::StatusOr<SkeletonGraph> SkeletonGraph::Build(const Raster& free_raster,
   const size_t words = (r.free.size() + 63) / 64;
   sg.free_bits_.assign(words, 0);
   sg.skeleton_bits_.assign(words, 0);
-  for (size_t k = 0; k < r.free.size(); ++k) {
-    if (r.free[k]) sg.free_bits_[k >> 6] |= uint64_t{1} << (k & 63);
+  for (size_t w = 0; w < words; ++w) {
+    const uint8_t* src = r.free.data() + w * 64;
+    uint64_t bits = 0;
+    if (w * 64 + 64 <= r.free.size()) {
+      for (int b = 0; b < 64; ++b) bits |= static_cast<uint64_t>(src[b] != 0) << b;
+    } else {
+      for (size_t b = 0; w * 64 + b < r.free.size(); ++b) {
+        bits |= static_cast<uint64_t>(src[b] != 0) << b;
+      }
+    }
+    sg.free_bits_[w] = bits;
   }
   for (const IndexEntry& e : sg.entries_) {
-    sg.skeleton_bits_[e.cell >> 6] |= uint64_t{1} << (e.cell & 63);
+    const size_t c = static_cast<size_t>(e.j) * r.width + e.i;
+    sg.skeleton_bits_[c >> 6] |= uint64_t{1} << (c & 63);
   }
   sg.diagonal_pinch_blocked_ = r.diagonal_pinch_blocked;
   st.graph_ms = absl::ToDoubleMilliseconds(absl::Now() - t1);
@@ -602,7 +625,7 @@ absl::StatusOr<SkeletonGraph> SkeletonGraph::Build(const Raster& free_raster,
 size_t SkeletonGraph::BytesHeld() const {
   size_t bytes = sizeof(*this) + vertices_.capacity() * sizeof(Vec2) +
                  arcs_.capacity() * sizeof(Arc) + adj_start_.capacity() * 4 +
-                 adj_arcs_.capacity() * 4 + chain_start_.capacity() * 4 +
+                 adj_.capacity() * sizeof(AdjEntry) + chain_start_.capacity() * 4 +
                  chain_cells_.capacity() * 4 + poly_start_.capacity() * 4 +
                  poly_pos_.capacity() * 4 + poly_cum_.capacity() * sizeof(double) +
                  block_start_.capacity() * 4 + entries_.capacity() * sizeof(IndexEntry) +
@@ -681,27 +704,31 @@ bool SkeletonGraph::FindAttachments(const Vec2& p, const CollisionChecker& check
                                     uint64_t* checks) const {
   out->clear();
   if (entries_.empty()) return true;
-  static thread_local std::vector<std::pair<double, uint32_t>> heap;
+  // Candidates (distance, entry) not yet tested; pool[head..] is sorted.
+  static thread_local std::vector<std::pair<double, uint32_t>> pool;
   static thread_local std::vector<uint32_t> used;
-  heap.clear();
+  pool.clear();
   used.clear();
+  size_t head = 0;
   int ci, cj;
   CellOf(p, &ci, &cj);
   const int bi = ci / kBlock, bj = cj / kBlock;
   const double block_w = kBlock * resolution_;
   const int max_ring = std::max({bi, bj, blocks_x_ - 1 - bi, blocks_y_ - 1 - bj});
+  double limit = kInf;
   auto add_block = [&](int x, int y) {
     if (x < 0 || y < 0 || x >= blocks_x_ || y >= blocks_y_) return;
     const size_t b = static_cast<size_t>(y) * blocks_x_ + x;
     for (uint32_t k = block_start_[b]; k < block_start_[b + 1]; ++k) {
-      heap.push_back({(CellCenter(entries_[k].cell) - p).norm(), k});
-      std::push_heap(heap.begin(), heap.end(), std::greater<>());
+      const IndexEntry& e = entries_[k];
+      const double d = (EntryPoint(e) - p).norm();
+      if (d <= limit) pool.push_back({d, k});
     }
   };
-  double limit = kInf;
   int extra_checks = 0;
   uint64_t tested = 0;
   for (int ring = 0;; ++ring) {
+    const size_t old_size = pool.size();
     if (ring <= max_ring) {
       if (ring == 0) {
         add_block(bi, bj);
@@ -716,18 +743,19 @@ bool SkeletonGraph::FindAttachments(const Vec2& p, const CollisionChecker& check
         }
       }
     }
+    std::sort(pool.begin() + static_cast<ptrdiff_t>(old_size), pool.end());
+    std::inplace_merge(pool.begin() + static_cast<ptrdiff_t>(head),
+                       pool.begin() + static_cast<ptrdiff_t>(old_size), pool.end());
     // Every entry not yet seen is at least this far away.
     const double bound = ring < max_ring ? ring * block_w : kInf;
-    while (!heap.empty() && heap.front().first <= bound) {
-      const auto [d, k] = heap.front();
-      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
-      heap.pop_back();
+    while (head < pool.size() && pool[head].first <= bound) {
+      const auto [d, k] = pool[head++];
       if (d > limit) return true;
       const IndexEntry& e = entries_[k];
       if (std::find(used.begin(), used.end(), e.ref) != used.end()) continue;
       if (!out->empty() && ++extra_checks > 48) return true;
       if ((++tested & 63) == 0 && stop.ShouldStop()) return false;
-      const Vec2 q = CellCenter(e.cell);
+      const Vec2 q = EntryPoint(e);
       ++*checks;
       if (!checker.SegmentFree(p, q)) continue;
       used.push_back(e.ref);
@@ -741,7 +769,7 @@ bool SkeletonGraph::FindAttachments(const Vec2& p, const CollisionChecker& check
       if (out->size() == 1) limit = 2 * d + 4 * resolution_;
       if (static_cast<int>(out->size()) >= attach_candidates_) return true;
     }
-    if (bound > limit || (ring >= max_ring && heap.empty())) return true;
+    if (bound > limit || (ring >= max_ring && head == pool.size())) return true;
   }
 }
 
@@ -808,7 +836,7 @@ bool SkeletonGraph::WalkToSkeleton(const Vec2& p, const CollisionChecker& checke
   const size_t b = static_cast<size_t>(fj / kBlock) * blocks_x_ + fi / kBlock;
   const IndexEntry* entry = nullptr;
   for (uint32_t k = block_start_[b]; k < block_start_[b + 1]; ++k) {
-    if (entries_[k].cell == found) entry = &entries_[k];
+    if (entries_[k].i == fi && entries_[k].j == fj) entry = &entries_[k];
   }
   if (entry == nullptr) return true;  // Cannot happen: the bit came from an entry.
   Attachment att;
@@ -861,7 +889,7 @@ PlanOutcome SkeletonGraph::Search(const Vec2& start, const Vec2& goal, const Sto
     if (a.ref & kLoneVertex) {
       const uint32_t v = a.ref & ~kLoneVertex;
       sc.goal_edges.push_back(VE{v, a.dist, i, 0, VE::kLone});
-      sc.goal_mark[v] = gen;
+      sc.nodes[v].goal_mark = gen;
     } else {
       const uint32_t n = ChainSize(a.ref);
       const bool loop = arcs_[a.ref].from == arcs_[a.ref].to;
@@ -869,13 +897,13 @@ PlanOutcome SkeletonGraph::Search(const Vec2& start, const Vec2& goal, const Sto
         const uint32_t v = arcs_[a.ref].from;
         sc.goal_edges.push_back(
             VE{v, a.dist + PieceLength(a.ref, 0, a.pos), i, 0, VE::kTowardFrom});
-        sc.goal_mark[v] = gen;
+        sc.nodes[v].goal_mark = gen;
       }
       if (a.pos > 0) {
         const uint32_t v = arcs_[a.ref].to;
         sc.goal_edges.push_back(
             VE{v, a.dist + PieceLength(a.ref, n - 1, a.pos), i, 0, VE::kTowardTo});
-        sc.goal_mark[v] = gen;
+        sc.nodes[v].goal_mark = gen;
       }
     }
     // Start and goal on the same arc (or lone vertex): along it directly.
@@ -895,14 +923,15 @@ PlanOutcome SkeletonGraph::Search(const Vec2& start, const Vec2& goal, const Sto
   auto& heap = sc.heap;
   heap.clear();
   auto relax = [&](uint32_t v, double d, uint32_t from, int32_t edge) {
-    if (sc.stamp[v] != gen) {
-      sc.stamp[v] = gen;
-      sc.g[v] = kInf;
+    QueryScratch::Node& x = sc.nodes[v];
+    if (x.stamp != gen) {
+      x.stamp = gen;
+      x.g = kInf;
     }
-    if (sc.closed[v] == gen || d >= sc.g[v]) return;
-    sc.g[v] = d;
-    sc.parent[v] = from;
-    sc.parent_edge[v] = edge;
+    if (x.closed == gen || d >= x.g) return;
+    x.g = d;
+    x.parent = from;
+    x.edge = edge;
     heap.push_back({d + h(v), v});
     std::push_heap(heap.begin(), heap.end(), std::greater<>());
   };
@@ -911,19 +940,21 @@ PlanOutcome SkeletonGraph::Search(const Vec2& start, const Vec2& goal, const Sto
     const uint32_t u = heap.front().second;
     std::pop_heap(heap.begin(), heap.end(), std::greater<>());
     heap.pop_back();
-    if (sc.closed[u] == gen) continue;
-    sc.closed[u] = gen;
+    if (sc.nodes[u].closed == gen) continue;
+    sc.nodes[u].closed = gen;
     if ((++*expanded & 255) == 0 && stop.ShouldStop()) {
       return stop.Check() == StopReason::kCancelled ? PlanOutcome::kCancelled
                                                     : PlanOutcome::kDeadlineExceeded;
     }
     if (u == G) {
       sc.route.clear();
-      for (uint32_t v = G; v != S; v = sc.parent[v]) sc.route.push_back({v, sc.parent_edge[v]});
+      for (uint32_t v = G; v != S; v = sc.nodes[v].parent) {
+        sc.route.push_back({v, sc.nodes[v].edge});
+      }
       std::reverse(sc.route.begin(), sc.route.end());
       return PlanOutcome::kOk;
     }
-    const double gu = sc.g[u];
+    const double gu = sc.nodes[u].g;
     if (u == S) {
       for (uint32_t e = 0; e < sc.start_edges.size(); ++e) {
         const VE& ve = sc.start_edges[e];
@@ -932,11 +963,10 @@ PlanOutcome SkeletonGraph::Search(const Vec2& start, const Vec2& goal, const Sto
       continue;
     }
     for (uint32_t k = adj_start_[u]; k < adj_start_[u + 1]; ++k) {
-      const uint32_t a = adj_arcs_[k];
-      const Arc& arc = arcs_[a];
-      relax(arc.from == u ? arc.to : arc.from, gu + arc.length, u, static_cast<int32_t>(a));
+      const AdjEntry& e = adj_[k];
+      relax(e.other, gu + e.length, u, static_cast<int32_t>(e.arc));
     }
-    if (sc.goal_mark[u] == gen) {
+    if (sc.nodes[u].goal_mark == gen) {
       for (uint32_t e = 0; e < sc.goal_edges.size(); ++e) {
         const VE& ve = sc.goal_edges[e];
         if (ve.vertex == u) relax(G, gu + ve.cost, u, -1 - static_cast<int32_t>(e));

@@ -98,7 +98,7 @@ class SkeletonGraph {
   struct IndexEntry {
     uint32_t ref;   // Arc id, or kLoneVertex | vertex id.
     uint32_t pos;   // Index along the arc's chain.
-    uint32_t cell;  // Raster cell id.
+    uint32_t i, j;  // Raster cell.
   };
   struct Attachment;
   struct VirtualEdge;
@@ -109,6 +109,9 @@ class SkeletonGraph {
     const uint32_t i = cell % static_cast<uint32_t>(raster_width_);
     const uint32_t j = cell / static_cast<uint32_t>(raster_width_);
     return origin_ + Vec2((i + 0.5) * resolution_, (j + 0.5) * resolution_);
+  }
+  Vec2 EntryPoint(const IndexEntry& e) const {
+    return origin_ + Vec2((e.i + 0.5) * resolution_, (e.j + 0.5) * resolution_);
   }
   Vec2 ChainPoint(uint32_t arc, uint32_t pos) const {
     return CellCenter(chain_cells_[chain_start_[arc] + pos]);
@@ -143,9 +146,14 @@ class SkeletonGraph {
 
   std::vector<Vec2> vertices_;
   std::vector<Arc> arcs_;
-  // Vertex -> arc ids (CSR).
+  // Vertex -> incident arcs (CSR; a loop is listed once).
+  struct AdjEntry {
+    double length;
+    uint32_t other;  // The arc's other end.
+    uint32_t arc;
+  };
   std::vector<uint32_t> adj_start_;
-  std::vector<uint32_t> adj_arcs_;
+  std::vector<AdjEntry> adj_;
   // Per arc: the full pixel chain (raster cell ids, CSR) and, per polyline
   // point, its chain position and the polyline length up to it (CSR).
   std::vector<uint32_t> chain_start_;

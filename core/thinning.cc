@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstring>
 
 namespace dpnav {
 namespace {
@@ -225,9 +226,24 @@ class Thinner {
 
   bool RunCleanup(ThinningStats* stats, const StopCondition& stop) {
     std::vector<uint32_t> work;
+    // Skip 8 pixels at a time while none has the foreground bit.
     for (int j = 1; j <= h_; ++j) {
-      for (int i = 1; i <= w_; ++i) {
-        const size_t p = static_cast<size_t>(j) * stride_ + i;
+      const size_t row = static_cast<size_t>(j) * stride_;
+      int i = 1;
+      for (; i + 8 <= w_ + 1; i += 8) {
+        uint64_t word;
+        std::memcpy(&word, &img_[row + i], 8);
+        if ((word & 0x0101010101010101ull) == 0) continue;
+        for (int b = 0; b < 8; ++b) {
+          const size_t p = row + i + b;
+          if (img_[p] & kFg) {
+            img_[p] |= kQueued;
+            work.push_back(static_cast<uint32_t>(p));
+          }
+        }
+      }
+      for (; i <= w_; ++i) {
+        const size_t p = row + i;
         if (img_[p] & kFg) {
           img_[p] |= kQueued;
           work.push_back(static_cast<uint32_t>(p));
