@@ -48,8 +48,8 @@ bool ConeMeetsRect(double x0, double y0, double x1, double y1, double sx, double
 
 bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& checker,
                     const ObstacleView* view, const Vec2& s, const Vec2& g, double bound,
-                    uint64_t max_checks, uint64_t max_relaxations, double weight, Polyline* out,
-                    CorridorStats* stats) {
+                    uint64_t max_checks, uint64_t max_relaxations, double weight, double max_edge,
+                    const StopCondition& stop, Polyline* out, CorridorStats* stats) {
   // Nodes are s, g and the corners. The queue holds edges (v -> w) not yet
   // tested, cheapest f = g(v) + |vw| + h(w) first; an edge is tested only
   // when it is popped and w is still open, so blocked edges that never
@@ -165,6 +165,7 @@ bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& 
   const double* qys = QY.data();
   const uint8_t* done = closed.data();
 
+  const double max_edge2 = max_edge * max_edge;
   auto expand = [&](int v) {
     closed[static_cast<size_t>(v)] = 1;
     ++expansions;
@@ -180,7 +181,7 @@ bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& 
     for (int by = 0; by < side; ++by) {
       const double ry0 = y0 + by * bh;
       const double gy = std::max({ry0 - vy, 0.0, vy - (ry0 + bh)});
-      if (gy >= room) continue;
+      if (gy >= room || gy > max_edge) continue;
       for (int bx = 0; bx < side; ++bx) {
         const int b = by * side + bx;
         const int k0 = start[static_cast<size_t>(b)], k1 = start[static_cast<size_t>(b) + 1];
@@ -188,6 +189,7 @@ bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& 
         const double rx0 = x0 + bx * bw;
         const double gx = std::max({rx0 - vx, 0.0, vx - (rx0 + bw)});
         if (std::max(gx, gy) + bucket_to_goal[static_cast<size_t>(b)] >= room) continue;
+        if (gx > max_edge) continue;
         if (corner && !ConeMeetsRect(rx0 - vx, ry0 - vy, rx0 + bw - vx, ry0 + bh - vy, sx, sy, ix,
                                      iy, side_in)) {
           continue;
@@ -204,7 +206,10 @@ bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& 
             const double turn = ix * oy - iy * ox;
             if (!((turn > 0 && side_in > 0) || (turn < 0 && side_in < 0))) continue;
           }
-          const double d = dv + std::sqrt(ox * ox + oy * oy);
+          const double len2 = ox * ox + oy * oy;
+          // Long edges only to the goal (the taut pull straightens chains).
+          if (len2 > max_edge2 && w != dst) continue;
+          const double d = dv + std::sqrt(len2);
           const double f = d + hs[w];
           if (f >= limit) continue;
           heap.push_back({d + weight * hs[w], d, v, w});
@@ -217,7 +222,14 @@ bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& 
   };
   dist[static_cast<size_t>(src)] = 0;
   bool within_budget = expand(src);
+  uint64_t pops = 0;
   while (within_budget && !heap.empty()) {
+    if (++pops % 256 == 0) {
+      if (StopReason why = stop.Check(); why != StopReason::kNone) {
+        stats->stopped = why;
+        break;
+      }
+    }
     std::pop_heap(heap.begin(), heap.end(), later);
     const Edge e = heap.back();
     heap.pop_back();

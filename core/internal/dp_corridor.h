@@ -14,6 +14,7 @@
 #include "core/collision.h"
 #include "core/geometry.h"
 #include "core/internal/dp_taut.h"
+#include "core/stop_condition.h"
 
 namespace dpnav::internal {
 
@@ -24,6 +25,7 @@ struct CorridorStats {
   uint64_t pushes = 0;
   uint64_t failed = 0;
   uint64_t quick_rejects = 0;
+  StopReason stopped = StopReason::kNone;  // Set when `stop` ended the search.
 };
 
 // True when a free path from s to g through `corners` shorter than `bound`
@@ -35,11 +37,14 @@ struct CorridorStats {
 // weights expand far fewer nodes and return a path at most `weight` times
 // longer than that shortest one.
 // The search gives up (false) after `max_checks` segment tests or
-// `max_relaxations` edge relaxations.
+// `max_relaxations` edge relaxations. Edges longer than `max_edge` are not
+// considered (except into g); infinity for the exact search. `stop` is
+// polled every few hundred queue pops (CorridorStats::stopped says why it
+// ended early).
 bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& checker,
                     const ObstacleView* view, const Vec2& s, const Vec2& g, double bound,
-                    uint64_t max_checks, uint64_t max_relaxations, double weight, Polyline* out,
-                    CorridorStats* stats);
+                    uint64_t max_checks, uint64_t max_relaxations, double weight, double max_edge,
+                    const StopCondition& stop, Polyline* out, CorridorStats* stats);
 
 // True when the turn p -> q -> w bends around the obstacle of corner q (its
 // quadrant (sx, sy)) with both segments tangent to it there: the only turns a

@@ -110,8 +110,12 @@ class Refiner {
     // the most promising ones plus those near the taut path.
     const double radius = tuning_.local_radius_cells * options_.cell_size;
     bool truncated = true;
-    if (tuning_.global_corners > 0 && length > (g - s).norm() * (1 + 1e-12)) {
-      if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
+    const double straight = (g - s).norm();
+    if (tuning_.global_corners > 0 && length > straight * (1 + 1e-12)) {
+      if (StopReason why = stop.Check(); why != StopReason::kNone) {
+        *out = Dedup(best);
+        return FromStop(why);
+      }
       corners_.clear();
       view_.CornersInEllipse(s, g, length, &corners_);
       truncated = corners_.size() > static_cast<size_t>(tuning_.global_corners);
@@ -122,23 +126,27 @@ class Refiner {
           SortUnique(&corners_);
         }
       }
-      Search(tuning_.global_checks, tuning_.global_relaxations, tuning_.global_weight, &best,
-             &length);
+      Search(truncated ? tuning_.truncated_checks : tuning_.global_checks,
+             truncated ? tuning_.truncated_relaxations : tuning_.global_relaxations,
+             tuning_.global_weight, INFINITY, stop, &best, &length);
       *out = best;
     }
 
     // 3. Local, around the new path.
-    if (truncated && radius > 0) {
+    if (truncated && radius > 0 && stopped_ == StopReason::kNone) {
       for (int round = 0; round < tuning_.local_rounds; ++round) {
-        if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
+        if (stopped_ == StopReason::kNone) stopped_ = stop.Check();
+        if (stopped_ != StopReason::kNone) break;
         corners_.clear();
         view_.CornersNearPath(best, radius, length, &corners_);
-        if (!Search(tuning_.local_checks, tuning_.local_relaxations, 1.0, &best, &length)) break;
+        if (!Search(tuning_.local_checks, tuning_.local_relaxations, 1.0, INFINITY, stop, &best,
+                    &length))
+          break;
         *out = best;
       }
     }
     *out = Dedup(best);
-    return PlanOutcome::kOk;
+    return stopped_ == StopReason::kNone ? PlanOutcome::kOk : FromStop(stopped_);
   }
 
  private:
@@ -156,13 +164,14 @@ class Refiner {
   }
 
   // The corner search over corners_, then taut; replaces *best when shorter.
-  bool Search(uint64_t max_checks, uint64_t max_relaxations, double weight, Polyline* best,
-              double* length) {
+  bool Search(uint64_t max_checks, uint64_t max_relaxations, double weight, double max_edge,
+              const StopCondition& stop, Polyline* best, double* length) {
     CorridorStats cs;
     const bool found =
         CorridorSearch(corners_, checker_, &view_, best->front(), best->back(), *length, max_checks,
-                       max_relaxations, weight, &candidate_, &cs);
+                       max_relaxations, weight, max_edge, stop, &candidate_, &cs);
     checks_ += cs.collision_checks;
+    if (cs.stopped != StopReason::kNone) stopped_ = cs.stopped;
     if (!found) return false;
     raw_ = candidate_;  // Every segment tested free by the search.
     if (!Tighten(&candidate_)) candidate_.swap(raw_);
@@ -182,6 +191,7 @@ class Refiner {
   Polyline candidate_, raw_;
   uint64_t checks_ = 0;
   uint64_t iterations_ = 0;
+  StopReason stopped_ = StopReason::kNone;
 };
 
 }  // namespace

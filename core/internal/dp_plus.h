@@ -21,6 +21,10 @@ struct DpPlusTuning {
   uint64_t global_checks = 1500;
   uint64_t global_relaxations = 250000;
   double global_weight = 1.0;  // Weighted A* (see CorridorSearch).
+  // Budgets when the ellipse held more than global_corners corners (the
+  // search is then not exact anyway).
+  uint64_t truncated_checks = 1500;
+  uint64_t truncated_relaxations = 250000;
   // Local step, around the current path, when the global step had to drop
   // corners: radius in DP cells (DpOptions::cell_size), rounds and tests.
   double local_radius_cells = 4;

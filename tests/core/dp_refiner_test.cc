@@ -240,6 +240,35 @@ TEST(RefineDpTest, StopsWhenTheDeadlinePassesMidway) {
   EXPECT_LE(counters.dp_iterations, 5u);
 }
 
+TEST(RefineDpPlusTest, CancelledMidwayStillGivesAFreePath) {
+  // A cluttered grid and a wiggly lattice path: the cancel check fires on its
+  // third poll, inside the refinement.
+  OccupancyGrid g;
+  g.width = g.height = 120;
+  g.blocked.assign(static_cast<size_t>(g.width) * g.height, 0);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> pos(0, 110), side(1, 9);
+  for (int k = 0; k < 160; ++k) {
+    const int x = pos(rng), y = pos(rng), w = side(rng), h = side(rng);
+    for (int j = y; j < y + h; ++j)
+      for (int i = x; i < x + w; ++i) g.blocked[static_cast<size_t>(j) * g.width + i] = 1;
+  }
+  g.blocked[static_cast<size_t>(2) * g.width + 2] = 0;
+  g.blocked[static_cast<size_t>(117) * g.width + 117] = 0;
+  auto checker = MakeCollisionChecker(g);
+  const Polyline init = LatticePath(*checker, Vec2(2.5, 2.5), Vec2(117.5, 117.5), 60);
+  if (init.empty()) GTEST_SKIP() << "no lattice path in this random grid";
+  int polls = 0;
+  const StopCondition stop(absl::InfiniteFuture(), [&] { return ++polls >= 3; });
+  Polyline out;
+  const PlanOutcome o = RefineDpPlus(init, *checker, Paper(1, 200), stop, &out, nullptr);
+  EXPECT_EQ(o, PlanOutcome::kCancelled);
+  EXPECT_TRUE(checker->PathFree(out));
+  EXPECT_EQ(out.front(), init.front());
+  EXPECT_EQ(out.back(), init.back());
+  EXPECT_LE(PathLength(out), PathLength(init) + 1e-9);
+}
+
 TEST(RefineDpPlusTest, ReachesTheExactOptimumAroundABox) {
   // s and g either side of a box; the initial path arcs far above it.
   RectWorld w{"w", 10, 10, {Box{Vec2(4, 2), Vec2(6, 8)}}};
