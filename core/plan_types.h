@@ -70,6 +70,9 @@ struct PlanResult {
   double length = 0;
   double initial_length = 0;  // The skeleton path before refinement.
   bool goal_adjusted = false;
+  // The skeleton had no path (a passage narrower than the raster) and the
+  // exact visibility graph supplied the initial path.
+  bool visibility_fallback = false;
   Vec2 goal_used{0, 0};
   double search_us = 0;       // Graph search (skeleton or visibility).
   double refine_us = 0;       // DP refinement.

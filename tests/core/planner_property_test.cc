@@ -275,9 +275,7 @@ TEST(PlannerPropertyTest, DpPlusOnRandomGrids) { CheckPlanner(GridCases(), Plann
 // core/collision.h. The conservative raster behind skeleton, dp and dp_plus
 // closes them (the tests above print how many such queries are missed).
 TEST(PlannerPropertyTest, StrictCompletenessOnRandomRectWorlds) {
-  GTEST_SKIP() << "skeleton/dp/dp_plus miss paths through zero-width cracks, border seams "
-                  "and sub-raster passages (see the counts printed by the *OnRandomRectWorlds "
-                  "tests); enable when the planners handle them (e.g. a visibility fallback)";
+  // Sub-raster passages are settled by the planner's visibility fallback.
   for (PlannerKind kind : {PlannerKind::kSkeleton, PlannerKind::kDp, PlannerKind::kDpPlus}) {
     CheckPlanner(RectCases(), kind, /*strict=*/true);
   }
