@@ -700,9 +700,12 @@ void SkeletonGraph::CellOf(const Vec2& p, int* i, int* j) const {
 }
 
 bool SkeletonGraph::FindAttachments(const Vec2& p, const CollisionChecker& checker,
-                                    const StopCondition& stop, std::vector<Attachment>* out,
-                                    uint64_t* checks) const {
+                                    const StopCondition& stop, int max_misses,
+                                    std::vector<Attachment>* out, uint64_t* checks,
+                                    bool* capped) const {
   out->clear();
+  *capped = false;
+  int misses = 0;
   if (entries_.empty()) return true;
   // Candidates (distance, entry) not yet tested; pool[head..] is sorted.
   static thread_local std::vector<std::pair<double, uint32_t>> pool;
@@ -757,7 +760,13 @@ bool SkeletonGraph::FindAttachments(const Vec2& p, const CollisionChecker& check
       if ((++tested & 63) == 0 && stop.ShouldStop()) return false;
       const Vec2 q = EntryPoint(e);
       ++*checks;
-      if (!checker.SegmentFree(p, q)) continue;
+      if (!checker.SegmentFree(p, q)) {
+        if (out->empty() && max_misses >= 0 && ++misses > max_misses) {
+          *capped = true;
+          return true;
+        }
+        continue;
+      }
       used.push_back(e.ref);
       Attachment att;
       att.ref = e.ref;
@@ -993,28 +1002,28 @@ PlanOutcome SkeletonGraph::ShortestPath(const Vec2& start, const Vec2& goal,
                                   ? PlanOutcome::kCancelled
                                   : PlanOutcome::kDeadlineExceeded;
   PlanOutcome outcome = PlanOutcome::kNoPath;
+  // Attachments of p: visible skeleton pixels; when none is found within
+  // kMaxMisses blocked candidates, the raster walk; when that fails too, the
+  // visible search without the cap.
+  constexpr int kMaxMisses = 256;
+  auto attach = [&](const Vec2& p, std::vector<Attachment>* att, std::vector<Vec2>* via,
+                    bool* walked) {
+    bool capped = false;
+    if (!FindAttachments(p, checker, stop, kMaxMisses, att, &checks, &capped)) return false;
+    if (!att->empty()) return true;
+    *walked = true;
+    if (!WalkToSkeleton(p, checker, stop, att, via, &checks)) return false;
+    if (!att->empty() || !capped) return true;
+    return FindAttachments(p, checker, stop, -1, att, &checks, &capped);
+  };
   [&] {
     sc.start_via.clear();
     sc.goal_via.clear();
-    if (!FindAttachments(start, checker, stop, &sc.start_att, &checks) ||
-        !FindAttachments(goal, checker, stop, &sc.goal_att, &checks)) {
+    bool walked_start = false, walked_goal = false;
+    if (!attach(start, &sc.start_att, &sc.start_via, &walked_start) ||
+        !attach(goal, &sc.goal_att, &sc.goal_via, &walked_goal)) {
       outcome = stopped;
       return;
-    }
-    bool walked_start = false, walked_goal = false;
-    if (sc.start_att.empty()) {
-      walked_start = true;
-      if (!WalkToSkeleton(start, checker, stop, &sc.start_att, &sc.start_via, &checks)) {
-        outcome = stopped;
-        return;
-      }
-    }
-    if (sc.goal_att.empty()) {
-      walked_goal = true;
-      if (!WalkToSkeleton(goal, checker, stop, &sc.goal_att, &sc.goal_via, &checks)) {
-        outcome = stopped;
-        return;
-      }
     }
     if (sc.start_att.empty() || sc.goal_att.empty()) return;  // kNoPath.
     outcome = Search(start, goal, stop, &sc, &expanded);

@@ -129,9 +129,12 @@ class SkeletonGraph {
     return (bits[k >> 6] >> (k & 63)) & 1;
   }
   // Up to attach_candidates attachments of p (nearest visible skeleton pixel
-  // of distinct arcs, nearest first). Returns false when `stop` fired.
+  // of distinct arcs, nearest first). Gives up (setting *capped) after
+  // max_misses blocked candidates before the first visible one (< 0: never).
+  // Returns false when `stop` fired.
   bool FindAttachments(const Vec2& p, const CollisionChecker& checker, const StopCondition& stop,
-                       std::vector<Attachment>* out, uint64_t* checks) const;
+                       int max_misses, std::vector<Attachment>* out, uint64_t* checks,
+                       bool* capped) const;
   // Fallback when no skeleton pixel is visible from p (a pocket whose spur
   // was pruned, or a point seeing only other raster components): a
   // breadth-first walk over free raster cells from the cells p sees to the

@@ -254,6 +254,29 @@ TEST(SkeletonGraphTest, DiagonalPinchDoesNotConnect) {
   EXPECT_EQ(Query(b, Vec2(2.5, 2.5), Vec2(9.5, 8.5), &path), PlanOutcome::kNoPath);
 }
 
+TEST(SkeletonGraphTest, PocketOutOfSightOfTheSkeletonIsReached) {
+  // A dog-leg niche off a corridor, its spur pruned: from its far end no
+  // skeleton pixel is in sight, so the start joins the skeleton by a walk
+  // over free cells.
+  // Corridor x = 1..48 (rows 1-3); the niche leaves it at x = 25 and turns
+  // left at row 6 to x = 21.
+  std::vector<std::string> rows(8, std::string(50, '#'));
+  for (int j = 1; j <= 3; ++j)
+    for (int i = 1; i <= 48; ++i) rows[j][i] = '.';
+  rows[4][25] = rows[5][25] = '.';
+  for (int i = 21; i <= 25; ++i) rows[6][i] = '.';
+  SkeletonOptions opt;
+  opt.min_spur_length = 20;
+  Built b = BuildFor(Map(GridFromRows(rows)), opt);
+  CheckGraph(b);
+  Polyline path;
+  const Vec2 s(21.5, 6.5), t(45.5, 1.5);
+  ASSERT_EQ(Query(b, s, t, &path), PlanOutcome::kOk);
+  CheckPath(b, s, t, path);
+  ASSERT_EQ(Query(b, t, s, &path), PlanOutcome::kOk);
+  CheckPath(b, t, s, path);
+}
+
 TEST(SkeletonGraphTest, PathAroundAWall) {
   RectWorld w;
   w.name = "wall";
