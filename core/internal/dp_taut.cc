@@ -123,8 +123,12 @@ bool CapsuleRow(const Vec2& a, const Vec2& b, double r, double y, double* lo, do
 // the corner (S1 across x, S2 across y), the cells P1 = S1 + (0, sy) and
 // P2 = S2 + (sx, 0) both blocked leave only the staircase's own direction
 // for both tangent segments (steeper ones enter P1 or P2 before any other
-// vertex is reached), so the turn cannot wrap C.
-bool CanBend(const OccupancyGrid& g, int i, int y, int sx, int sy) {
+// vertex is reached), so the turn cannot wrap C. The argument needs both
+// segments to leave the corner's 2 x 2 cells, so corners near the path's
+// ends (`sc`, `gc`, in cell units) are always kept.
+bool CanBend(const OccupancyGrid& g, int i, int y, int sx, int sy, const Vec2& sc, const Vec2& gc) {
+  auto near = [&](const Vec2& e) { return std::abs(e.x() - i) <= 2 && std::abs(e.y() - y) <= 2; };
+  if (near(sc) || near(gc)) return true;
   const int ci = sx > 0 ? i : i - 1, cj = sy > 0 ? y : y - 1;  // C.
   const int s1i = ci - sx, s1j = cj;                           // S1.
   const int s2i = ci, s2j = cj - sy;                           // S2.
@@ -333,7 +337,7 @@ void ObstacleView::GridCornersNearPath(const Polyline& path, double radius, doub
     if ((c.p - s).norm() + (c.p - t).norm() >= bound) continue;
     c.sx = g.Blocked(i, y - 1) || g.Blocked(i, y) ? 1 : -1;
     c.sy = g.Blocked(i - 1, y) || g.Blocked(i, y) ? 1 : -1;
-    if (CanBend(g, i, y, c.sx, c.sy)) out->push_back(c);
+    if (CanBend(g, i, y, c.sx, c.sy, cells.front(), cells.back())) out->push_back(c);
   }
 }
 
@@ -467,7 +471,7 @@ void ObstacleView::GridCornersInEllipse(const Vec2& s, const Vec2& g, double bou
         if ((q.p - s).norm() + (q.p - g).norm() < bound) {
           q.sx = br || ar ? 1 : -1;
           q.sy = al || ar ? 1 : -1;
-          if (CanBend(grid, i, y, q.sx, q.sy)) out->push_back(q);
+          if (CanBend(grid, i, y, q.sx, q.sy, sc, gc)) out->push_back(q);
         }
       }
       ++i;
