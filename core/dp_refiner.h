@@ -21,8 +21,11 @@ PlanOutcome RefineDp(const Polyline& initial, const CollisionChecker& checker,
                      const DpOptions& options, const StopCondition& stop, Polyline* out,
                      PlanCounters* counters);
 
-// dpnav's default refinement: the paper's structure made better (see the .cc
-// for the steps). Same contract as RefineDp.
+// dpnav's default refinement (core/internal/dp_plus.cc): the initial path
+// pulled taut in its homotopy class (exact there), then a search over the
+// obstacle corners that can bend a shorter path (those inside the ellipse of
+// the current length; within work budgets) to move it to a better class, the
+// result pulled taut again. Same contract as RefineDp; deterministic.
 PlanOutcome RefineDpPlus(const Polyline& initial, const CollisionChecker& checker,
                          const DpOptions& options, const StopCondition& stop, Polyline* out,
                          PlanCounters* counters);

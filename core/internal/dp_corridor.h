@@ -1,8 +1,10 @@
-// dp_plus's corridor search: the shortest path from s to g whose bends are
-// obstacle corners near the current path (an A* over that small visibility
-// graph, edges tested lazily by the exact checker, only taut turns expanded).
-// It finds the better side of an obstacle, or a narrow gap between two
-// obstacles, that the skeleton (a raster) could not see.
+// dp_plus's corner search: the shortest path from s to g whose bends are
+// given obstacle corners (those inside the length ellipse, or near the
+// current path), by A* over that visibility graph with its edges tested
+// lazily (only when popped), only taut turns expanded, and obstacles that
+// blocked a node's edges remembered to reject its later edges cheaply. It
+// finds the better side of an obstacle, or a gap narrower than the
+// skeleton's raster, that the initial path missed.
 //
 // Pure function over its inputs; per-call scratch only: thread-safe.
 #ifndef DPNAV_CORE_INTERNAL_DP_CORRIDOR_H_
@@ -45,23 +47,6 @@ bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& 
                     const ObstacleView* view, const Vec2& s, const Vec2& g, double bound,
                     uint64_t max_checks, uint64_t max_relaxations, double weight, double max_edge,
                     const StopCondition& stop, Polyline* out, CorridorStats* stats);
-
-// True when the turn p -> q -> w bends around the obstacle of corner q (its
-// quadrant (sx, sy)) with both segments tangent to it there: the only turns a
-// shortest path makes at an obstacle corner.
-inline bool TautTurn(const Vec2& p, const Corner& q, const Vec2& w) {
-  const Vec2 d1 = q.p - p, d2 = w - q.p;
-  if ((d1.x() * q.sx) * (d1.y() * q.sy) > 0) return false;
-  if ((d2.x() * q.sx) * (d2.y() * q.sy) > 0) return false;
-  const double turn = d1.x() * d2.y() - d1.y() * d2.x();
-  const double side = d1.x() * q.sy - d1.y() * q.sx;
-  return (turn > 0 && side > 0) || (turn < 0 && side < 0);
-}
-
-// True when a segment arriving at corner q along d could bend there.
-inline bool TangentAt(const Corner& q, const Vec2& d) {
-  return (d.x() * q.sx) * (d.y() * q.sy) <= 0;
-}
 
 }  // namespace dpnav::internal
 

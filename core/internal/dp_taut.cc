@@ -159,7 +159,6 @@ void ObstacleView::Focus(const Box& region) {
              (p.min.y() == q.min.y() &&
               (p.max.x() < q.max.x() || (p.max.x() == q.max.x() && p.max.y() < q.max.y())))));
   });
-  work_ += rect_->obstacles().size();
 }
 
 int ObstacleView::TriangleCorners(const Vec2& a, const Vec2& b, const Vec2& c,
@@ -192,7 +191,6 @@ int ObstacleView::RectCorners(const Vec2 tv[3], const Vec2& a, const Vec2& c, do
   if (!MakeTri(tv[0], tv[1], tv[2], &t)) return 0;
   int hits = 0;
   const auto [first, last] = BoxRange(t.minx, t.maxx);
-  work_ += last - first;
   for (size_t k = first; k < last; ++k) {
     const Box& bx = boxes_[k];
     if (!BoxMeetsTri(bx.min.x(), bx.min.y(), bx.max.x(), bx.max.y(), t)) continue;
@@ -240,7 +238,6 @@ int ObstacleView::GridCorners(const Vec2 tv[3], const Vec2& a, const Vec2& c, do
     const int i1 = std::min(g.width - 1, static_cast<int>(std::ceil(hi + 1e-9)) - 1);
     if (i1 < i0) continue;
     const uint8_t* row = g.blocked.data() + static_cast<size_t>(j) * g.width;
-    work_ += static_cast<uint64_t>(i1 - i0 + 1);
     int i = i0;
     while (i <= i1) {
       if (row[i] == 0) {
@@ -279,7 +276,6 @@ void ObstacleView::CornersNearPath(const Polyline& path, double radius, double b
   region = region.Grown(radius);
   const double r2 = radius * radius;
   const auto [first, last] = BoxRange(region.min.x(), region.max.x());
-  work_ += last - first;
   for (size_t k = first; k < last; ++k) {
     const Box& b = boxes_[k];
     if (b.max.x() < region.min.x() || b.max.y() < region.min.y() || b.min.y() > region.max.y()) {
@@ -318,7 +314,6 @@ void ObstacleView::GridCornersNearPath(const Polyline& path, double radius, doub
       if (!CapsuleRow(a, b, r, y, &lo, &hi)) continue;
       const int i0 = std::max(0, static_cast<int>(std::ceil(lo)));
       const int i1 = std::min(W, static_cast<int>(std::floor(hi)));
-      work_ += static_cast<uint64_t>(std::max(0, i1 - i0 + 1));
       for (int i = i0; i <= i1; ++i) {
         const int n =
             g.Blocked(i - 1, y - 1) + g.Blocked(i, y - 1) + g.Blocked(i - 1, y) + g.Blocked(i, y);
@@ -405,7 +400,6 @@ void ObstacleView::CornersInEllipse(const Vec2& s, const Vec2& g, double bound,
   if (rect_ == nullptr) return;
   const Box region = EllipseBounds(s, g, bound);
   const auto [first, last] = BoxRange(region.min.x(), region.max.x());
-  work_ += last - first;
   for (size_t k = first; k < last; ++k) {
     const Box& b = boxes_[k];
     if (b.max.x() < region.min.x() || b.max.y() < region.min.y() || b.min.y() > region.max.y()) {
@@ -440,7 +434,6 @@ void ObstacleView::GridCornersInEllipse(const Vec2& s, const Vec2& g, double bou
     const int i0 = std::max(0, static_cast<int>(std::ceil(lo)));
     const int i1 = std::min(W, static_cast<int>(std::floor(hi)));
     if (i1 < i0) continue;
-    work_ += static_cast<uint64_t>(i1 - i0 + 1);
     // Vertex (i, y) sits between cell rows y - 1 (below) and y (above). A
     // convex corner needs a change of state along one of the two rows at i,
     // so stretches of 8 vertices without one are skipped a word at a time.

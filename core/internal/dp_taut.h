@@ -69,9 +69,6 @@ class ObstacleView {
   // or -1; and the test against one such box (the primitive the checker
   // uses). Grids: always -1 / false.
   int BlockingBox(const Vec2& a, const Vec2& b) const;
-  bool EntersBox(int box, const Vec2& a, const Vec2& b) const {
-    return SegmentEntersOpenBox(a, b, boxes_[static_cast<size_t>(box)]);
-  }
   bool is_rect() const { return rect_ != nullptr; }
 
   // Grids: the same answer as GridCollisionChecker::SegmentFree (the same
@@ -84,9 +81,6 @@ class ObstacleView {
   bool SegmentFree(const Vec2& a, const Vec2& b, Box* blocker = nullptr,
                    bool* found = nullptr) const;
   bool is_grid() const { return grid_ != nullptr; }
-
-  // Cells (grids) or boxes (rect worlds) looked at so far: a cost measure.
-  uint64_t work() const { return work_; }
 
  private:
   // The index range of the sorted boxes that may meet the slab [x0, x1].
@@ -110,7 +104,6 @@ class ObstacleView {
   const GridCollisionChecker* grid_ = nullptr;
   std::vector<Box> boxes_;  // Rect worlds: the focused boxes, by min.x.
   double max_box_width_ = 0;
-  mutable uint64_t work_ = 0;
 };
 
 // The bounding box of the ellipse |p - s| + |p - g| < bound.
