@@ -56,14 +56,19 @@ class CountingChecker {
 // unreachable) and writes the chosen path.
 class DpSweep {
  public:
+  // `stop` is polled every kPollStages stages; when it fires the sweep is
+  // abandoned (inf, *why set) and the caller keeps its current path.
   double Run(const std::vector<Vec2>& cands, const std::vector<int>& cand_start,
-             CountingChecker* checker, Polyline* best) {
+             const StopCondition& stop, CountingChecker* checker, Polyline* best, StopReason* why) {
     const int stages = static_cast<int>(cand_start.size()) - 1;
     const size_t total = cands.size();
     dist_.assign(total, kInf);
     back_.assign(total, -1);
     dist_[0] = 0;  // Stage 0: the start.
     for (int k = 1; k < stages; ++k) {
+      if (k % kPollStages == 0) {
+        if ((*why = stop.Check()) != StopReason::kNone) return kInf;
+      }
       const int p0 = cand_start[k - 1], p1 = cand_start[k];
       const int c0 = cand_start[k], c1 = cand_start[k + 1];
       const bool last = k == stages - 1;
@@ -98,6 +103,7 @@ class DpSweep {
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr int kPollStages = 32;
   std::vector<double> dist_;
   std::vector<int> back_;
   std::vector<std::pair<double, int>> order_;
@@ -141,7 +147,9 @@ PlanOutcome IterateGridDp(const std::vector<Vec2>& offsets, int max_iterations, 
       for (const Vec2& o : offsets) cands.push_back((*path)[k] + o);
     }
     start.push_back(static_cast<int>(cands.size()));
-    const double len = sweep.Run(cands, start, checker, &next);
+    StopReason why = StopReason::kNone;
+    const double len = sweep.Run(cands, start, stop, checker, &next, &why);
+    if (why != StopReason::kNone) return FromStop(why);
     if (counters != nullptr) ++counters->dp_iterations;
     if (!(len < length)) break;  // No gain (or unreachable: keep the path).
     const double gain = length - len;
