@@ -328,17 +328,23 @@ absl::StatusOr<MapSummary> MapRegistry::Get(absl::string_view id) {
 std::vector<MapSummary> MapRegistry::List() {
   if (const MapStore* store = options_.store) {
     const std::vector<std::string> ids = store->ListIds();
-    std::vector<std::string> missing;
+    std::vector<std::string> missing, gone;
     {
       absl::MutexLock lock(&mu_);
-      std::vector<std::string> gone;
       for (const auto& [id, entry] : index_) {
         if (!std::binary_search(ids.begin(), ids.end(), id)) gone.push_back(id);
       }
-      for (const std::string& id : gone) EraseLocked(id);
       for (const std::string& id : ids) {
         if (!index_.contains(id)) missing.push_back(id);
       }
+    }
+    // Registered after the directory was read? Then its file exists now.
+    gone.erase(std::remove_if(gone.begin(), gone.end(),
+                              [&](const std::string& id) { return store->Contains(id); }),
+               gone.end());
+    if (!gone.empty()) {
+      absl::MutexLock lock(&mu_);
+      for (const std::string& id : gone) EraseLocked(id);
     }
     for (const std::string& id : missing) (void)FindOrLoad(id, StopCondition());
   }
