@@ -190,7 +190,9 @@ void Server::SetServing(bool serving) {
                                     ? PlannerService::State::kStarting
                                     : PlannerService::State::kDraining));
   if (grpc::HealthCheckServiceInterface* health = grpc_server_->GetHealthCheckService()) {
-    health->SetServingStatus(serving);  // "" and every service.
+    // The service by name (health checks that name it) and "" with it.
+    health->SetServingStatus(v1::PathPlanner::service_full_name(), serving);
+    health->SetServingStatus(serving);
   }
 }
 
@@ -198,6 +200,7 @@ void Server::BeginShutdown() {
   if (!grpc_server_) return;
   service_->SetState(PlannerService::State::kDraining);
   if (grpc::HealthCheckServiceInterface* health = grpc_server_->GetHealthCheckService()) {
+    health->SetServingStatus(v1::PathPlanner::service_full_name(), false);
     health->SetServingStatus(false);
   }
 }

@@ -224,12 +224,18 @@ TEST(Health, NotServingUntilTheStoreIsReadAndWhileShuttingDown) {
   v1::PingResponse pong;
   auto c1 = Ctx();
   EXPECT_EQ(stub->Ping(c1.get(), {}, &pong).error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_EQ(Health(server.address(), "dpnav.v1.PathPlanner"),
+            grpc::health::v1::HealthCheckResponse::NOT_SERVING);
   ASSERT_TRUE(server.LoadStore().ok());
   EXPECT_EQ(Health(server.address()), grpc::health::v1::HealthCheckResponse::SERVING);
+  EXPECT_EQ(Health(server.address(), "dpnav.v1.PathPlanner"),
+            grpc::health::v1::HealthCheckResponse::SERVING);
   auto c2 = Ctx();
   EXPECT_TRUE(stub->Ping(c2.get(), {}, &pong).ok());
   server.BeginShutdown();
   EXPECT_EQ(Health(server.address()), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  EXPECT_EQ(Health(server.address(), "dpnav.v1.PathPlanner"),
+            grpc::health::v1::HealthCheckResponse::NOT_SERVING);
   auto c3 = Ctx();
   const grpc::Status refused = stub->Ping(c3.get(), {}, &pong);
   EXPECT_EQ(refused.error_code(), grpc::StatusCode::UNAVAILABLE);

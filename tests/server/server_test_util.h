@@ -226,10 +226,13 @@ inline v1::PlanPathRequest PlanRequest(const std::string& id, v1::Point start, v
   return r;
 }
 
-// grpc.health.v1 Check of service "" (the whole server).
-inline grpc::health::v1::HealthCheckResponse::ServingStatus Health(const std::string& address) {
+// grpc.health.v1 Check of `service` ("" = the whole server); UNKNOWN when
+// the call fails.
+inline grpc::health::v1::HealthCheckResponse::ServingStatus Health(
+    const std::string& address, const std::string& service = "") {
   auto stub = grpc::health::v1::Health::NewStub(Channel(address));
   grpc::health::v1::HealthCheckRequest req;
+  req.set_service(service);
   grpc::health::v1::HealthCheckResponse resp;
   auto ctx = Ctx(absl::Seconds(5));
   const grpc::Status s = stub->Check(ctx.get(), req, &resp);
