@@ -103,7 +103,7 @@ int CalibratedBatchSize(v1::PathPlanner::Stub& stub, const std::string& id, absl
       std::clamp(absl::ToDoubleMicroseconds(target) / per_query_us, 32.0, 50000.0));
 }
 
-TEST(Restart, MapsSurviveOnTheSameStore) {
+TEST(ServerRestart, MapsSurviveOnTheSameStore) {
   const std::string dir = TempDir("restart");
   std::vector<std::string> ids;
   std::vector<v1::MapInfo> infos;
@@ -172,7 +172,7 @@ TEST(Restart, MapsSurviveOnTheSameStore) {
   EXPECT_EQ(again.map_id(), ids[1]);
 }
 
-TEST(Replicas, ShareOneStore) {
+TEST(ServerReplicas, ShareOneStore) {
   const std::string dir = TempDir("replicas");
   ServerOptions o = TestOptions();
   o.map_store = dir;
@@ -214,7 +214,7 @@ TEST(Replicas, ShareOneStore) {
   EXPECT_EQ(list.maps(0).map_id(), grid);
 }
 
-TEST(Health, NotServingUntilTheStoreIsReadAndWhileShuttingDown) {
+TEST(ServerHealth, NotServingUntilTheStoreIsReadAndWhileShuttingDown) {
   ServerOptions o = TestOptions();
   o.map_store = TempDir("health");
   Server server(o);
@@ -244,7 +244,7 @@ TEST(Health, NotServingUntilTheStoreIsReadAndWhileShuttingDown) {
   EXPECT_NE(Health(server.address()), grpc::health::v1::HealthCheckResponse::SERVING);
 }
 
-TEST(Shutdown, DrainsRunningAndQueuedCalls) {
+TEST(ServerShutdown, DrainsRunningAndQueuedCalls) {
   ServerOptions o = OneWorker(4);
   o.shutdown_grace = absl::Seconds(30);
   auto server = StartServer(o);
@@ -271,7 +271,7 @@ TEST(Shutdown, DrainsRunningAndQueuedCalls) {
   EXPECT_FALSE(stub->Ping(ctx.get(), {}, &pong).ok());
 }
 
-TEST(Shutdown, CancelsWhatOutlivesTheGrace) {
+TEST(ServerShutdown, CancelsWhatOutlivesTheGrace) {
   ServerOptions o = OneWorker(4);
   o.shutdown_grace = absl::Milliseconds(300);
   auto server = StartServer(o);
@@ -288,7 +288,7 @@ TEST(Shutdown, CancelsWhatOutlivesTheGrace) {
   EXPECT_EQ(server->plan_pool().GetStats().busy, 0);
 }
 
-TEST(Overload, FullQueueAnswersResourceExhaustedAtOnce) {
+TEST(ServerOverload, FullQueueAnswersResourceExhaustedAtOnce) {
   auto server = StartServer(OneWorker(1));
   auto stub = Stub(server->address());
   const std::string id = RegisterSlowWorld(*stub);
@@ -326,7 +326,7 @@ TEST(Overload, FullQueueAnswersResourceExhaustedAtOnce) {
   EXPECT_TRUE(stub->PlanPath(ctx.get(), PlanRequest(id, P(10, 10), P(12000, 9000)), &plan).ok());
 }
 
-TEST(Deadline, ExpiresInTheQueueWithoutPlanning) {
+TEST(ServerDeadline, ExpiresInTheQueueWithoutPlanning) {
   auto server = StartServer(OneWorker(4));
   auto stub = Stub(server->address());
   const std::string id = RegisterSlowWorld(*stub);
@@ -352,7 +352,7 @@ TEST(Deadline, ExpiresInTheQueueWithoutPlanning) {
   EXPECT_EQ(server->metrics().RpcCount("PlanPaths", "DEADLINE_EXCEEDED"), 1u);
 }
 
-TEST(Cancel, StopsPlanningOfACancelledCall) {
+TEST(ServerCancel, StopsPlanningOfACancelledCall) {
   auto server = StartServer(OneWorker(4));
   auto stub = Stub(server->address());
   const std::string id = RegisterSlowWorld(*stub);
@@ -378,7 +378,7 @@ TEST(Cancel, StopsPlanningOfACancelledCall) {
   EXPECT_TRUE(stub->PlanPath(ctx.get(), PlanRequest(id, P(10, 10), P(12000, 9000)), &plan).ok());
 }
 
-TEST(Metrics, EndpointServesPrometheusText) {
+TEST(ServerMetrics, EndpointServesPrometheusText) {
   ServerOptions o = TestOptions();
   o.metrics_port = 0;
   auto server = StartServer(o);

@@ -24,7 +24,7 @@ bool ExitedWith(int status, int code) { return WIFEXITED(status) && WEXITSTATUS(
 
 std::string Addr(int port) { return absl::StrCat("127.0.0.1:", port); }
 
-TEST(Process, HelpListsEveryFlagWithItsEnvironmentVariable) {
+TEST(DpnavServerProcess, HelpListsEveryFlagWithItsEnvironmentVariable) {
   ServerProcess p({"--help"});
   const int status = p.Wait();
   EXPECT_TRUE(ExitedWith(status, 0)) << status;
@@ -39,7 +39,7 @@ TEST(Process, HelpListsEveryFlagWithItsEnvironmentVariable) {
   EXPECT_TRUE(absl::StrContains(help, "DPNAV_PORT,"));
 }
 
-TEST(Process, TakesItsConfigurationFromTheEnvironment) {
+TEST(DpnavServerProcess, TakesItsConfigurationFromTheEnvironment) {
   const std::string store = TempDir("env_store");
   const int metrics = FreePort();
   ServerProcess p({"--auth-token=from-the-command-line"},
@@ -63,7 +63,7 @@ TEST(Process, TakesItsConfigurationFromTheEnvironment) {
   EXPECT_TRUE(absl::StrContains(log, "map " + resp.map_id() + " 'wall' registered")) << log;
 }
 
-TEST(Process, RefusesBadConfiguration) {
+TEST(DpnavServerProcess, RefusesBadConfiguration) {
   const std::vector<std::vector<std::string>> bad = {
       {"--port=not-a-number"},
       {"--cache-bytes=lots"},
@@ -85,7 +85,7 @@ TEST(Process, RefusesBadConfiguration) {
   EXPECT_TRUE(absl::StrContains(p.Log(), "DPNAV_WORKERS")) << p.Log();
 }
 
-TEST(Process, SigtermDrainsInFlightCallsAndExitsZero) {
+TEST(DpnavServerProcess, SigtermDrainsInFlightCallsAndExitsZero) {
   const int metrics = FreePort();
   ServerProcess p({"--port=0", "--workers=1", "--max-batch=100000", "--shutdown-grace=30s",
                    absl::StrCat("--metrics-port=", metrics)});
@@ -139,7 +139,7 @@ TEST(Process, SigtermDrainsInFlightCallsAndExitsZero) {
   EXPECT_TRUE(absl::StrContains(p.Log(), "received SIGTERM")) << p.Log();
 }
 
-TEST(Process, KillNineLosesNoAcknowledgedMap) {
+TEST(DpnavServerProcess, KillNineLosesNoAcknowledgedMap) {
   const std::string dir = TempDir("kill9");
   const std::string store = dir + "/store";
   std::vector<std::string> acknowledged;

@@ -26,7 +26,7 @@ Polyline ToPolyline(const google::protobuf::RepeatedPtrField<v1::Point>& path) {
   return out;
 }
 
-class RpcTest : public ::testing::Test {
+class ServerRpcTest : public ::testing::Test {
  protected:
   void SetUp() override {
     ServerOptions o = TestOptions();
@@ -58,7 +58,7 @@ class RpcTest : public ::testing::Test {
   std::unique_ptr<v1::PathPlanner::Stub> stub_;
 };
 
-TEST_F(RpcTest, RegistersEveryFormatWithFigures) {
+TEST_F(ServerRpcTest, RegistersEveryFormatWithFigures) {
   struct Case {
     v1::Map map;
     const char* kind;
@@ -96,7 +96,7 @@ TEST_F(RpcTest, RegistersEveryFormatWithFigures) {
   EXPECT_EQ(ids.size(), cases.size());
 }
 
-TEST_F(RpcTest, SameMapTwiceAndAcrossFormatsGivesOneId) {
+TEST_F(ServerRpcTest, SameMapTwiceAndAcrossFormatsGivesOneId) {
   v1::RegisterMapResponse first, second, text, json;
   ASSERT_TRUE(Register(*stub_, GridMap(), &first).ok());
   ASSERT_TRUE(Register(*stub_, GridMap(), &second).ok());
@@ -115,7 +115,7 @@ TEST_F(RpcTest, SameMapTwiceAndAcrossFormatsGivesOneId) {
   EXPECT_NE(MustRegister(*stub_, RectWorldMap(), 2.0), rect);
 }
 
-TEST_F(RpcTest, ConcurrentRegistrationsOfOneMapPrepareOnce) {
+TEST_F(ServerRpcTest, ConcurrentRegistrationsOfOneMapPrepareOnce) {
   const v1::Map map = testing::RandomRectWorld(40, 11);
   std::vector<std::thread> threads;
   std::vector<v1::RegisterMapResponse> responses(6);
@@ -132,7 +132,7 @@ TEST_F(RpcTest, ConcurrentRegistrationsOfOneMapPrepareOnce) {
   EXPECT_EQ(server_->registry().Stats().preparations, 1u);
 }
 
-TEST_F(RpcTest, PlansAroundTheWall) {
+TEST_F(ServerRpcTest, PlansAroundTheWall) {
   const std::string id = MustRegister(*stub_, RectWorldMap());
   for (v1::Planner planner : {v1::PLANNER_VISIBILITY, v1::PLANNER_SKELETON, v1::PLANNER_DP,
                               v1::PLANNER_DP_PLUS, v1::PLANNER_UNSPECIFIED}) {
@@ -161,7 +161,7 @@ TEST_F(RpcTest, PlansAroundTheWall) {
   }
 }
 
-TEST_F(RpcTest, PlansOnGridsInTheirFrames) {
+TEST_F(ServerRpcTest, PlansOnGridsInTheirFrames) {
   const std::string grid = MustRegister(*stub_, GridMap());
   const std::string ros = MustRegister(*stub_, RosMap());
   // Cell (1, 1) to cell (6, 1) across the wall at column 4, rows 0..3.
@@ -192,7 +192,7 @@ TEST_F(RpcTest, PlansOnGridsInTheirFrames) {
   }
 }
 
-TEST_F(RpcTest, PlanningOutcomesAreInTheResponse) {
+TEST_F(ServerRpcTest, PlanningOutcomesAreInTheResponse) {
   const std::string id = MustRegister(*stub_, RectWorldMap());
   v1::Map split = RectWorldMap("split");
   // Past the map's edges: a wall ending on the edge leaves the edge itself free.
@@ -222,7 +222,7 @@ TEST_F(RpcTest, PlanningOutcomesAreInTheResponse) {
   }
 }
 
-TEST_F(RpcTest, GoalToleranceMovesAnOccupiedGoal) {
+TEST_F(ServerRpcTest, GoalToleranceMovesAnOccupiedGoal) {
   const std::string id = MustRegister(*stub_, RectWorldMap());
   v1::PlanPathRequest req = PlanRequest(id, P(10, 50), P(45, 50));  // 5 inside the wall.
   req.mutable_options()->set_goal_tolerance(8);
@@ -236,7 +236,7 @@ TEST_F(RpcTest, GoalToleranceMovesAnOccupiedGoal) {
   EXPECT_EQ(ToPolyline(resp.path()).back(), used);
 }
 
-TEST_F(RpcTest, BatchReportsOneOutcomePerQuery) {
+TEST_F(ServerRpcTest, BatchReportsOneOutcomePerQuery) {
   const std::string id = MustRegister(*stub_, RectWorldMap());
   v1::PlanPathsRequest req;
   req.set_map_id(id);
@@ -272,7 +272,7 @@ TEST_F(RpcTest, BatchReportsOneOutcomePerQuery) {
   EXPECT_EQ(resp.results_size(), 0);
 }
 
-TEST_F(RpcTest, ValidatesPathsAndNamesTheFirstFault) {
+TEST_F(ServerRpcTest, ValidatesPathsAndNamesTheFirstFault) {
   const std::string id = MustRegister(*stub_, RectWorldMap());
   v1::ValidatePathResponse ok = Validate(id, {P(10, 50), P(40, 85), P(60, 85), P(90, 50)});
   EXPECT_TRUE(ok.valid());
@@ -295,7 +295,7 @@ TEST_F(RpcTest, ValidatesPathsAndNamesTheFirstFault) {
   EXPECT_FALSE(Validate(id, {P(10, 82), P(90, 82)}, 5.0).valid());
 }
 
-TEST_F(RpcTest, PlansForAnotherRobotRadiusAndCachesTheVariant) {
+TEST_F(ServerRpcTest, PlansForAnotherRobotRadiusAndCachesTheVariant) {
   const std::string id = MustRegister(*stub_, RectWorldMap());
   EXPECT_EQ(server_->registry().Stats().prepared_maps, 1u);
   const uint64_t misses = server_->registry().Stats().misses;
@@ -326,7 +326,7 @@ TEST_F(RpcTest, PlansForAnotherRobotRadiusAndCachesTheVariant) {
   EXPECT_GT(responses[0].length(), thin.length());
 }
 
-TEST_F(RpcTest, GetListDelete) {
+TEST_F(ServerRpcTest, GetListDelete) {
   const std::string a = MustRegister(*stub_, RectWorldMap());
   const std::string b = MustRegister(*stub_, GridMap());
   v1::GetMapRequest get;
@@ -366,7 +366,7 @@ TEST_F(RpcTest, GetListDelete) {
   EXPECT_EQ(server_->registry().Stats().prepared_maps, 1u);
 }
 
-TEST_F(RpcTest, PingEchoesDirectlyAndThroughThePool) {
+TEST_F(ServerRpcTest, PingEchoesDirectlyAndThroughThePool) {
   for (bool via_pool : {false, true}) {
     v1::PingRequest req;
     req.set_payload("hello");
@@ -380,7 +380,7 @@ TEST_F(RpcTest, PingEchoesDirectlyAndThroughThePool) {
   }
 }
 
-TEST_F(RpcTest, ReflectionListsTheServices) {
+TEST_F(ServerRpcTest, ReflectionListsTheServices) {
   // grpc.reflection.v1alpha by hand (its generated code ships inside
   // libgrpc++_reflection only): ServerReflectionRequest{list_services = ""}
   // is field 7, an empty string: bytes 0x3a 0x00.
@@ -474,7 +474,7 @@ grpc::Status RegisterWith(v1::PathPlanner::Stub& stub, v1::Map map,
   return stub.RegisterMap(ctx.get(), req, &resp);
 }
 
-TEST(MalformedRequests, EachGetsItsDocumentedCodeAndAMessage) {
+TEST(ServerMalformedRequests, EachGetsItsDocumentedCodeAndAMessage) {
   ServerOptions o = TestOptions();
   o.max_batch = 10;
   o.max_path_points = 100;
@@ -701,7 +701,7 @@ TEST(MalformedRequests, EachGetsItsDocumentedCodeAndAMessage) {
   EXPECT_TRUE(PlanWith(*stub, id, [](auto*) {}).ok());
 }
 
-TEST(BearerToken, GuardsMutatingCallsOnly) {
+TEST(ServerBearerToken, GuardsMutatingCallsOnly) {
   ServerOptions o = TestOptions();
   o.auth_token = "s3cret-token";
   auto server = StartServer(o);
@@ -731,7 +731,7 @@ TEST(BearerToken, GuardsMutatingCallsOnly) {
   EXPECT_TRUE(stub->DeleteMap(c4.get(), del, &unused).ok());
 }
 
-TEST(Recorder, AppendsEveryPlanningRequestWithItsArrival) {
+TEST(ServerRecorder, AppendsEveryPlanningRequestWithItsArrival) {
   const std::string dir = TempDir("record");
   ServerOptions o = TestOptions();
   o.record_path = dir + "/requests.bin";
@@ -779,7 +779,7 @@ TEST(Recorder, AppendsEveryPlanningRequestWithItsArrival) {
   }
 }
 
-TEST(Cache, EvictsLeastRecentlyUsedAndPreparesAgainOnDemand) {
+TEST(ServerCache, EvictsLeastRecentlyUsedAndPreparesAgainOnDemand) {
   ServerOptions o = TestOptions();
   o.cache_bytes = 1;  // Room for one prepared map at a time.
   auto server = StartServer(o);

@@ -92,7 +92,7 @@ void PlanAndCompare(v1::PathPlanner::Stub& stub, const v1::Map& map,
   }
 }
 
-class SharedMaps : public ::testing::Test {
+class ServerSharedMaps : public ::testing::Test {
  protected:
   void SetUp() override {
     server_ = StartServer(TestOptions());
@@ -102,7 +102,7 @@ class SharedMaps : public ::testing::Test {
   std::unique_ptr<v1::PathPlanner::Stub> stub_;
 };
 
-TEST_F(SharedMaps, PaperWorldAsJson) {
+TEST_F(ServerSharedMaps, PaperWorldAsJson) {
   DPNAV_REQUIRE_SHARED(shared);
   const std::string base = shared + "/worlds/paper/rect-020-s2026";
   v1::Map m;
@@ -112,7 +112,7 @@ TEST_F(SharedMaps, PaperWorldAsJson) {
   PlanAndCompare(*stub_, m, ReadWorldScen(base + ".scen", 10));
 }
 
-TEST_F(SharedMaps, MovingAiMap) {
+TEST_F(ServerSharedMaps, MovingAiMap) {
   DPNAV_REQUIRE_SHARED(shared);
   const std::string base = shared + "/maps/movingai/den520d";
   v1::Map m;
@@ -122,7 +122,7 @@ TEST_F(SharedMaps, MovingAiMap) {
   PlanAndCompare(*stub_, m, ReadOptimalCsv(base + "-random-1.scen.optimal.csv", 10));
 }
 
-TEST_F(SharedMaps, RosMap) {
+TEST_F(ServerSharedMaps, RosMap) {
   DPNAV_REQUIRE_SHARED(shared);
   const std::string base = shared + "/maps/ros/depot";
   v1::Map m;

@@ -11,7 +11,7 @@ namespace {
 
 using namespace testing;  // NOLINT: the test helpers.
 
-class Tls : public ::testing::Test {
+class ServerTls : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new std::string(TempDir("tls"));
@@ -77,10 +77,10 @@ class Tls : public ::testing::Test {
   static bool ok_;
 };
 
-std::string* Tls::dir_ = nullptr;
-bool Tls::ok_ = false;
+std::string* ServerTls::dir_ = nullptr;
+bool ServerTls::ok_ = false;
 
-TEST_F(Tls, ServesOverTlsOnly) {
+TEST_F(ServerTls, ServesOverTlsOnly) {
   ServerOptions o = TestOptions();
   o.tls_cert = Path("server.pem");
   o.tls_key = Path("server.key");
@@ -97,7 +97,7 @@ TEST_F(Tls, ServesOverTlsOnly) {
   EXPECT_EQ(plan.outcome(), v1::OUTCOME_OK);
 }
 
-TEST_F(Tls, MutualTlsRequiresAClientCertificateFromTheCa) {
+TEST_F(ServerTls, MutualTlsRequiresAClientCertificateFromTheCa) {
   ServerOptions o = TestOptions();
   o.tls_cert = Path("server.pem");
   o.tls_key = Path("server.key");
@@ -108,7 +108,7 @@ TEST_F(Tls, MutualTlsRequiresAClientCertificateFromTheCa) {
   EXPECT_FALSE(Ping(*TlsStub(server->port(), "intruder")).ok());
 }
 
-TEST_F(Tls, RefusesIncompleteOrUnreadableConfiguration) {
+TEST_F(ServerTls, RefusesIncompleteOrUnreadableConfiguration) {
   ServerOptions o = TestOptions();
   o.tls_cert = Path("server.pem");
   EXPECT_EQ(Server(o).Start().code(), absl::StatusCode::kInvalidArgument);  // No key.

@@ -359,7 +359,7 @@ TEST(ByteSize, ParsesSuffixes) {
   EXPECT_FALSE(ParseByteSize("-5", &b));
 }
 
-TEST(Metrics, RendersPrometheusText) {
+TEST(ServerMetrics, RendersPrometheusText) {
   Metrics m;
   m.RecordRpc("PlanPath", "OK", 0.002);
   m.RecordRpc("PlanPath", "OK", 0.5);
