@@ -16,6 +16,28 @@ option(DPNAV_BUILD_SERVER "Build the gRPC server, client and tools" ON)
 # Warnings are errors for the project's own code only (generated code is exempt).
 set(DPNAV_WARNINGS -Wall -Wextra -Werror)
 
+# Sanitizers for every target in the tree (see tests/sanitizers/README.md and the
+# asan-ubsan / tsan presets): a list of address, undefined, thread.
+set(DPNAV_SANITIZE "" CACHE STRING "Sanitizers to build with: a list of address, undefined, thread")
+if(DPNAV_SANITIZE)
+  foreach(san ${DPNAV_SANITIZE})
+    if(NOT san MATCHES "^(address|undefined|thread)$")
+      message(FATAL_ERROR "DPNAV_SANITIZE: unknown sanitizer '${san}'")
+    endif()
+  endforeach()
+  if("thread" IN_LIST DPNAV_SANITIZE AND "address" IN_LIST DPNAV_SANITIZE)
+    message(FATAL_ERROR "DPNAV_SANITIZE: thread and address cannot be combined")
+  endif()
+  list(JOIN DPNAV_SANITIZE "," dpnav_san_list)
+  set(dpnav_san_flags -fsanitize=${dpnav_san_list} -fno-omit-frame-pointer)
+  if("undefined" IN_LIST DPNAV_SANITIZE)
+    # A UBSan finding must fail the test, not just print.
+    list(APPEND dpnav_san_flags -fno-sanitize-recover=undefined)
+  endif()
+  add_compile_options(${dpnav_san_flags})
+  add_link_options(${dpnav_san_flags})
+endif()
+
 find_package(Threads REQUIRED)
 find_package(absl REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
