@@ -1,0 +1,192 @@
+#!/usr/bin/env bash
+# Runs every dpnav benchmark (issue 7) and writes bench/REPORT.md.
+#
+#   bench/run_all.sh [--quick] [--build-dir DIR] [--out FILE] [--no-build] [--only PARTS]
+#
+#   --quick       few repetitions and short minimum times (about 5 minutes)
+#   --build-dir   build directory (default build-bench; RelWithDebInfo, Ninja)
+#   --out         the report (default bench/REPORT.md; the plot goes beside it)
+#   --no-build    use the binaries already in the build directory
+#   --only PARTS  comma-separated subset of: preparation,reference,queries,scaling,
+#                 memory,e2e,overload (default: all)
+#
+# Parts: 1 preparation (bench/thinning_benchmark) and the skimage / OpenCV
+# reference thinning (if a bench/*reference* script and the Python packages
+# are there), 2 per-query (bench/planner_benchmark), 3 scaling
+# (bench/scaling_benchmark + bench/plot_scaling.py -> scaling.svg),
+# 4 end to end (bench/e2e_sweep.sh, if present), 5 memory
+# (bench/memory_benchmark), overload (bench/overload*.sh, if present).
+# A part whose data (../shared) or reference package is missing is skipped
+# with a message, in the terminal and in the report. Builds only the bench
+# targets (and the server and load tester for the end-to-end part), -j2.
+# Results (JSON, logs) go to <build-dir>/bench-results/<UTC time>/.
+set -u -o pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="$ROOT/build-bench"
+OUT="$ROOT/bench/REPORT.md"
+QUICK=0
+DO_BUILD=1
+ONLY="preparation,reference,queries,scaling,memory,e2e,overload"
+
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --quick) QUICK=1 ;;
+    --build-dir) BUILD="$(realpath -m "$2")"; shift ;;
+    --out) OUT="$(realpath -m "$2")"; shift ;;
+    --no-build) DO_BUILD=0 ;;
+    --only) ONLY="$2"; shift ;;
+    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+want() { [[ ",$ONLY," == *",$1,"* ]]; }
+
+RESULTS="$BUILD/bench-results/$(date -u +%Y%m%dT%H%M%SZ)"
+mkdir -p "$RESULTS"
+: > "$RESULTS/skipped.txt"
+: > "$RESULTS/commands.log"
+BIN="$BUILD/bench"
+PY="${PYTHON:-$(command -v /usr/bin/python3 || command -v python3)}"  # Debian python: sees python3-matplotlib etc.
+SHARED="${DPNAV_SHARED_DIR:-$(dirname "$ROOT")/shared}"
+
+skip() {  # skip PART REASON
+  echo "run_all.sh: skipping $1: $2" >&2
+  echo "$1: $2" >> "$RESULTS/skipped.txt"
+}
+
+# run NAME TIMEOUT CMD...: runs CMD with stdout+stderr in $RESULTS/NAME.log,
+# records status and duration in commands.log.
+run() {
+  local name="$1" limit="$2"; shift 2
+  local t0=$SECONDS rc
+  echo "run_all.sh: [$name] $*" >&2
+  timeout "$limit" "$@" > "$RESULTS/$name.log" 2>&1
+  rc=$?
+  printf '%3d %5ds  %s\n' "$rc" $((SECONDS - t0)) "${*/#$ROOT\//}" >> "$RESULTS/commands.log"
+  [[ $rc -eq 0 ]] || echo "run_all.sh: [$name] failed with status $rc (see $RESULTS/$name.log)" >&2
+  return $rc
+}
+
+# Machine, date and commit, before the load of our own runs.
+{
+  echo "date:        $(date -u '+%Y-%m-%d %H:%M:%S UTC')"
+  echo "commit:      $(git -C "$ROOT" rev-parse --short=12 HEAD 2>/dev/null || echo unknown)$( \
+    [[ -n "$(git -C "$ROOT" status --porcelain --untracked-files=no 2>/dev/null)" ]] && \
+    echo ' (work tree has uncommitted changes)')"
+  echo "mode:        $([[ $QUICK -eq 1 ]] && echo quick || echo full)"
+  echo "cpu:         $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
+  echo "nproc:       $(nproc)"
+  echo "load start:  $(cut -d' ' -f1-3 /proc/loadavg)"
+  echo "kernel:      $(uname -sr)"
+  echo "compiler:    $(c++ --version 2>/dev/null | head -1)"
+  echo "build:       RelWithDebInfo, $BUILD"
+} > "$RESULTS/machine.txt"
+
+if [[ $QUICK -eq 1 ]]; then
+  PREP_FLAGS=(--benchmark_min_time=0.05)
+  QUERY_FLAGS=(--benchmark_min_time=0.1)
+  SCALE_FLAGS=(--benchmark_min_time=0.05)
+  STEP_LIMIT=600
+else
+  PREP_FLAGS=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
+  QUERY_FLAGS=(--benchmark_min_time=0.3 --benchmark_repetitions=3
+               --benchmark_report_aggregates_only=true)
+  SCALE_FLAGS=(--benchmark_min_time=0.2 --benchmark_repetitions=3
+               --benchmark_report_aggregates_only=true)
+  STEP_LIMIT=3600
+fi
+
+E2E_SCRIPT="$ROOT/bench/e2e_sweep.sh"
+OVERLOAD_SCRIPT="$(ls "$ROOT"/bench/overload*.sh 2>/dev/null | head -1)"
+REFERENCE_SCRIPT="$(ls "$ROOT"/bench/*reference*.py "$ROOT"/bench/*skimage*.py 2>/dev/null | head -1)"
+
+if [[ $DO_BUILD -eq 1 ]]; then
+  targets=(thinning_benchmark planner_benchmark scaling_benchmark memory_benchmark)
+  if { want e2e && [[ -f "$E2E_SCRIPT" ]]; } || { want overload && [[ -n "$OVERLOAD_SCRIPT" ]]; }; then
+    targets+=(dpnav-server dpnav-loadtest)
+  fi
+  launcher=()
+  command -v ccache > /dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  if [[ ! -f "$BUILD/CMakeCache.txt" ]]; then
+    run configure 600 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      "${launcher[@]}" || { echo "run_all.sh: cmake failed" >&2; exit 1; }
+  fi
+  run build 3600 cmake --build "$BUILD" -j2 --target "${targets[@]}" ||
+    { echo "run_all.sh: build failed (see $RESULTS/build.log)" >&2; exit 1; }
+fi
+
+have_shared() { [[ -d "$SHARED/maps" && -d "$SHARED/worlds" ]]; }
+have_shared || skip "shared" "$SHARED is absent: benchmarks run only their generated maps"
+
+bench() {  # bench NAME BINARY FLAGS...: Google Benchmark with JSON output
+  local name="$1" exe="$2"; shift 2
+  if [[ ! -x "$BIN/$exe" ]]; then
+    skip "$name" "$BIN/$exe is not built"
+    return 1
+  fi
+  run "$name" "$STEP_LIMIT" "$BIN/$exe" --benchmark_out="$RESULTS/$name.json" \
+    --benchmark_out_format=json "$@"
+}
+
+if want preparation; then bench thinning thinning_benchmark "${PREP_FLAGS[@]}"; fi
+
+if want reference; then
+  if [[ -z "$REFERENCE_SCRIPT" ]]; then
+    skip reference "no bench/*reference*.py script (skimage / OpenCV thinning)"
+  elif ! "$PY" -c 'import skimage' 2> /dev/null && ! "$PY" -c 'import cv2' 2> /dev/null; then
+    skip reference "neither python3-skimage nor python3-opencv is installed"
+  elif ! have_shared; then
+    skip reference "$SHARED is absent"
+  else
+    ref_args=()
+    [[ $QUICK -eq 1 ]] && ref_args=(--quick)
+    run reference "$STEP_LIMIT" "$PY" "$REFERENCE_SCRIPT" "${ref_args[@]}" &&
+      cp "$RESULTS/reference.log" "$RESULTS/reference.out"
+  fi
+fi
+
+if want queries; then bench planner planner_benchmark "${QUERY_FLAGS[@]}"; fi
+
+PLOT="$(dirname "$OUT")/scaling.svg"
+if want scaling; then
+  if bench scaling scaling_benchmark "${SCALE_FLAGS[@]}"; then
+    if "$PY" -c 'import matplotlib' 2> /dev/null; then
+      run plot 120 "$PY" "$ROOT/bench/plot_scaling.py" "$RESULTS/scaling.json" "$PLOT"
+    else
+      skip plot "python3-matplotlib is not installed (apt-get install -y python3-matplotlib)"
+    fi
+  fi
+fi
+
+if want e2e; then
+  if [[ ! -f "$E2E_SCRIPT" ]]; then
+    skip e2e "bench/e2e_sweep.sh is not there"
+  elif ! have_shared; then
+    skip e2e "$SHARED is absent"
+  else
+    e2e_args=()
+    [[ $QUICK -eq 1 ]] && e2e_args=(--quick)
+    run e2e "$STEP_LIMIT" env BUILD_DIR="$BUILD" bash "$E2E_SCRIPT" "${e2e_args[@]}" &&
+      cp "$RESULTS/e2e.log" "$RESULTS/e2e.out"
+  fi
+fi
+
+if want memory; then bench memory memory_benchmark; fi
+
+if want overload; then
+  if [[ -z "$OVERLOAD_SCRIPT" ]]; then
+    skip overload "no bench/overload*.sh script"
+  else
+    ov_args=()
+    [[ $QUICK -eq 1 ]] && ov_args=(--quick)
+    run overload "$STEP_LIMIT" env BUILD_DIR="$BUILD" bash "$OVERLOAD_SCRIPT" "${ov_args[@]}" &&
+      cp "$RESULTS/overload.log" "$RESULTS/overload.out"
+  fi
+fi
+
+"$PY" "$ROOT/bench/make_report.py" --results "$RESULTS" --out "$OUT" \
+  --mode "$([[ $QUICK -eq 1 ]] && echo quick || echo full)" --plot "$(basename "$PLOT")"
+echo "run_all.sh: results in $RESULTS" >&2
