@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace dpnav {
 namespace {
@@ -9,10 +10,29 @@ namespace {
 // Tolerance, in cell units, for deciding that a coordinate lies on a grid line.
 constexpr double kLineEps = 1e-9;
 
-bool NearInteger(double v, double* rounded) {
-  double r = std::round(v);
+// floor for cell coordinates (>= -1) by integer conversion: std::floor and
+// std::round are library calls on x86-64 without SSE4.1, and these run in the
+// innermost loop of every grid segment test.
+inline double FloorCell(double v) {
+  const double t = static_cast<double>(static_cast<int64_t>(v));
+  return t > v ? t - 1 : t;
+}
+
+// Rounds to the nearest integer (callers only use *rounded when v is within
+// kLineEps of it, where every rounding rule agrees).
+inline bool NearInteger(double v, double* rounded) {
+  const double r = FloorCell(v + 0.5);
   *rounded = r;
   return std::abs(v - r) <= kLineEps;
+}
+
+// Clearly inside a cell along this axis: more than kNear from either line.
+// Such a coordinate is never within kLineEps of a line, so the point rule
+// reduces to a cell lookup.
+constexpr double kNear = 1e-6;
+inline bool OffLines(double v) {
+  const double f = FloorCell(v);
+  return v - f > kNear && f + 1 - v > kNear;
 }
 
 }  // namespace
@@ -132,9 +152,9 @@ bool GridCollisionChecker::VertexFree(int i, int j) const {
   // The four cells around vertex (i, j): (i-1, j-1), (i, j-1), (i-1, j), (i, j).
   const bool a = Blocked(i - 1, j - 1), b = Blocked(i, j - 1);
   const bool c = Blocked(i - 1, j), d = Blocked(i, j);
-  if (a && b && c && d) return false;       // Inside the obstacle.
-  if (a && d && !b && !c) return false;     // Diagonal pinch.
-  if (b && c && !a && !d) return false;     // Diagonal pinch.
+  if (a && b && c && d) return false;    // Inside the obstacle.
+  if (a && d && !b && !c) return false;  // Diagonal pinch.
+  if (b && c && !a && !d) return false;  // Diagonal pinch.
   return true;
 }
 
@@ -147,14 +167,14 @@ bool GridCollisionChecker::PointFreeCells(double u, double v) const {
   const bool on_x = NearInteger(u, &ru), on_y = NearInteger(v, &rv);
   if (on_x && on_y) return VertexFree(static_cast<int>(ru), static_cast<int>(rv));
   if (on_x) {
-    int i = static_cast<int>(ru), j = static_cast<int>(std::floor(v));
+    int i = static_cast<int>(ru), j = static_cast<int>(FloorCell(v));
     return !(Blocked(i - 1, j) && Blocked(i, j));
   }
   if (on_y) {
-    int i = static_cast<int>(std::floor(u)), j = static_cast<int>(rv);
+    int i = static_cast<int>(FloorCell(u)), j = static_cast<int>(rv);
     return !(Blocked(i, j - 1) && Blocked(i, j));
   }
-  return !Blocked(static_cast<int>(std::floor(u)), static_cast<int>(std::floor(v)));
+  return !Blocked(static_cast<int>(FloorCell(u)), static_cast<int>(FloorCell(v)));
 }
 
 bool GridCollisionChecker::PointFree(const Vec2& p) const {
@@ -174,30 +194,58 @@ bool GridCollisionChecker::SegmentFree(const Vec2& a, const Vec2& b) const {
   // Parameters where the segment crosses vertical (x = integer) and horizontal
   // lines, merged in order. Between two consecutive events the segment lies in
   // one cell (or runs along one grid line); at each event it is at a point on a
-  // line, possibly a vertex.
+  // line, possibly a vertex. The open piece between two events is tested at
+  // its middle and each event at itself, by the point rule. Two shortcuts
+  // give the same answers faster: a test point clearly off every line is a
+  // plain cell lookup, and a crossing of one line with the other coordinate
+  // clearly off the lines needs no test at all (the point rule there asks
+  // whether both cells beside it are blocked, and they are the cells of the
+  // pieces before and after it, which are tested anyway).
   const int sx = du > 0 ? 1 : -1, sy = dv > 0 ? 1 : -1;
   const bool moves_x = std::abs(du) > kLineEps, moves_y = std::abs(dv) > kLineEps;
-  double next_x = moves_x ? (du > 0 ? std::floor(qa.x() + kLineEps) + 1
-                                    : std::ceil(qa.x() - kLineEps) - 1)
-                          : 0;
-  double next_y = moves_y ? (dv > 0 ? std::floor(qa.y() + kLineEps) + 1
-                                    : std::ceil(qa.y() - kLineEps) - 1)
-                          : 0;
+  auto ceil_cell = [](double v) {
+    const double f = FloorCell(v);
+    return f < v ? f + 1 : f;
+  };
+  double next_x =
+      moves_x ? (du > 0 ? FloorCell(qa.x() + kLineEps) + 1 : ceil_cell(qa.x() - kLineEps) - 1) : 0;
+  double next_y =
+      moves_y ? (dv > 0 ? FloorCell(qa.y() + kLineEps) + 1 : ceil_cell(qa.y() - kLineEps) - 1) : 0;
+  const uint8_t* cells = grid_.blocked.data();
+  const int width = grid_.width, height = grid_.height;
   double t_prev = 0.0;
+  double tx = moves_x ? (next_x - qa.x()) / du : INFINITY;
+  double ty = moves_y ? (next_y - qa.y()) / dv : INFINITY;
   while (true) {
-    const double tx = moves_x ? (next_x - qa.x()) / du : INFINITY;
-    const double ty = moves_y ? (next_y - qa.y()) / dv : INFINITY;
     const double t_next = std::min({tx, ty, 1.0});
     // The open piece (t_prev, t_next): test the cell (or line) at its middle.
     if (t_next > t_prev) {
       const double tm = 0.5 * (t_prev + t_next);
-      if (!PointFreeCells(qa.x() + du * tm, qa.y() + dv * tm)) return false;
+      const double u = qa.x() + du * tm, v = qa.y() + dv * tm;
+      if (OffLines(u) && OffLines(v)) {
+        // u, v > kNear here (the points lie in the map), so the conversion floors.
+        const int i = static_cast<int>(u), j = static_cast<int>(v);
+        if (i >= width || j >= height || cells[static_cast<size_t>(j) * width + i] != 0) {
+          return false;
+        }
+      } else if (!PointFreeCells(u, v)) {
+        return false;
+      }
     }
     if (t_next >= 1.0) break;
     // The event point itself (vertices matter: diagonal pinches).
-    if (!PointFreeCells(qa.x() + du * t_next, qa.y() + dv * t_next)) return false;
-    if (tx <= t_next + 1e-15) next_x += sx;
-    if (ty <= t_next + 1e-15) next_y += sy;
+    const bool cross_x = tx <= t_next + 1e-15, cross_y = ty <= t_next + 1e-15;
+    const double u = qa.x() + du * t_next, v = qa.y() + dv * t_next;
+    const bool implied = cross_x != cross_y && (cross_x ? OffLines(v) : OffLines(u));
+    if (!implied && !PointFreeCells(u, v)) return false;
+    if (cross_x) {
+      next_x += sx;
+      tx = (next_x - qa.x()) / du;
+    }
+    if (cross_y) {
+      next_y += sy;
+      ty = (next_y - qa.y()) / dv;
+    }
     t_prev = t_next;
   }
   return true;

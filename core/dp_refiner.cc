@@ -182,10 +182,10 @@ PlanOutcome RefineDp(const Polyline& initial, const CollisionChecker& checker,
 
 PlanOutcome RefineDpPlus(const Polyline& initial, const CollisionChecker& checker,
                          const DpOptions& options, const StopCondition& stop, Polyline* out,
-                         PlanCounters* counters) {
+                         PlanCounters* counters, const VisibilityGraph* visibility) {
   if (internal::ObstacleView(checker).supported()) {
     return internal::RefinePlus(initial, checker, options, internal::DpPlusTuning(), stop, out,
-                                counters);
+                                counters, visibility);
   }
   // A map kind without corner access: the paper's DP, coarse to fine.
   Polyline path = Dedup(initial);

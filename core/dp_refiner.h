@@ -7,6 +7,7 @@
 #include "core/geometry.h"
 #include "core/plan_types.h"
 #include "core/stop_condition.h"
+#include "core/visibility_graph.h"
 
 namespace dpnav {
 
@@ -26,9 +27,13 @@ PlanOutcome RefineDp(const Polyline& initial, const CollisionChecker& checker,
 // obstacle corners that can bend a shorter path (those inside the ellipse of
 // the current length; within work budgets) to move it to a better class, the
 // result pulled taut again. Same contract as RefineDp; deterministic.
+// With `visibility` (the map's prepared visibility graph, see
+// PreparedMap::refinement_visibility) the corner search is the exact search
+// over that graph, bounded by the taut length: the result is then the exact
+// shortest path.
 PlanOutcome RefineDpPlus(const Polyline& initial, const CollisionChecker& checker,
                          const DpOptions& options, const StopCondition& stop, Polyline* out,
-                         PlanCounters* counters);
+                         PlanCounters* counters, const VisibilityGraph* visibility = nullptr);
 
 }  // namespace dpnav
 

@@ -37,8 +37,8 @@ PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpO
     result->counters.graph_vertices = vis.num_nodes();
     result->counters.graph_arcs = vis.num_edges();
   } else {
-    outcome = map.skeleton().ShortestPath(req.start, goal, checker, stop, &initial,
-                                          &result->counters);
+    outcome =
+        map.skeleton().ShortestPath(req.start, goal, checker, stop, &initial, &result->counters);
     result->counters.graph_vertices = map.skeleton().num_vertices();
     result->counters.graph_arcs = map.skeleton().num_arcs();
     // The conservative raster closes passages narrower than a raster cell
@@ -65,7 +65,8 @@ PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpO
       outcome = RefineDp(initial, checker, dp, stop, &result->path, &result->counters);
       break;
     case PlannerKind::kDpPlus:
-      outcome = RefineDpPlus(initial, checker, dp, stop, &result->path, &result->counters);
+      outcome = RefineDpPlus(initial, checker, dp, stop, &result->path, &result->counters,
+                             map.refinement_visibility());
       break;
   }
   result->refine_us = absl::ToDoubleMicroseconds(absl::Now() - t1);
@@ -106,9 +107,9 @@ absl::StatusOr<DpOptions> ResolveDpOptions(const PreparedMap& map, PlannerKind p
         absl::StrCat("cell size must be finite and > 0 (got ", o.cell_size, ")"));
   }
   if (o.max_iterations < 0 || o.max_iterations > kMaxDpIterations) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "iteration limit must be between 1 and ", kMaxDpIterations, " (got ", o.max_iterations,
-        ")"));
+    return absl::InvalidArgumentError(absl::StrCat("iteration limit must be between 1 and ",
+                                                   kMaxDpIterations, " (got ", o.max_iterations,
+                                                   ")"));
   }
   if (!std::isfinite(o.tolerance) || o.tolerance < 0) {
     return absl::InvalidArgumentError("tolerance must be finite and >= 0");
@@ -207,13 +208,13 @@ PlanResult Plan(const PreparedMap& map, const PlanRequest& req, const StopCondit
     case PlanOutcome::kOk:
       result.length = PathLength(result.path);
       if (result.goal_adjusted) {
-        result.message = absl::StrCat("goal moved to ", PointText(result.goal_used),
-                                      " within the tolerance");
+        result.message =
+            absl::StrCat("goal moved to ", PointText(result.goal_used), " within the tolerance");
       }
       break;
     case PlanOutcome::kNoPath:
-      result.message = absl::StrCat("no path from ", PointText(req.start), " to ",
-                                    PointText(req.goal));
+      result.message =
+          absl::StrCat("no path from ", PointText(req.start), " to ", PointText(req.goal));
       result.path.clear();
       break;
     case PlanOutcome::kGoalOutsideMap:

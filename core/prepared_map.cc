@@ -19,8 +19,7 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> PreparedMap::Create(
   prepared->options_ = options;
   DPNAV_ASSIGN_OR_RETURN(prepared->map_, InflateMap(map, options.robot_radius));
   prepared->checker_ = MakeCollisionChecker(prepared->map_);
-  DPNAV_ASSIGN_OR_RETURN(Raster raster,
-                         RasterizeMap(prepared->map_, options.raster_resolution));
+  DPNAV_ASSIGN_OR_RETURN(Raster raster, RasterizeMap(prepared->map_, options.raster_resolution));
   if (stop.ShouldStop()) return absl::DeadlineExceededError("map preparation stopped");
   DPNAV_ASSIGN_OR_RETURN(prepared->skeleton_,
                          SkeletonGraph::Build(raster, *prepared->checker_, options.skeleton, stop));
@@ -56,6 +55,32 @@ const VisibilityGraph& PreparedMap::visibility() const {
     visibility_ready_.store(true, std::memory_order_release);
   });
   return *visibility_;
+}
+
+namespace {
+
+// The visibility graph's node count, or a bound on it: rectangle worlds at
+// most four corners per box; grids the vertices with exactly one blocked
+// cell among their four (the map's outside counts as blocked).
+size_t ConvexCorners(const Map& map) {
+  if (const auto* w = std::get_if<RectWorld>(&map)) return 4 * w->obstacles.size();
+  const OccupancyGrid& g = std::get<OccupancyGrid>(map);
+  size_t count = 0;
+  for (int j = 0; j <= g.height; ++j) {
+    for (int i = 0; i <= g.width; ++i) {
+      const int blocked =
+          g.Blocked(i - 1, j - 1) + g.Blocked(i, j - 1) + g.Blocked(i - 1, j) + g.Blocked(i, j);
+      count += blocked == 1;
+    }
+  }
+  return count;
+}
+
+}  // namespace
+
+const VisibilityGraph* PreparedMap::refinement_visibility() const {
+  absl::call_once(corners_once_, [this] { convex_corners_ = ConvexCorners(map_); });
+  return convex_corners_ <= kRefinementCorners ? &visibility() : nullptr;
 }
 
 bool PreparedMap::visibility_built() const {

@@ -37,8 +37,9 @@ struct PrepareStats {
 
 class PreparedMap {
  public:
-  static absl::StatusOr<std::shared_ptr<const PreparedMap>> Create(
-      const Map& map, const PrepareOptions& options, const StopCondition& stop = {});
+  static absl::StatusOr<std::shared_ptr<const PreparedMap>> Create(const Map& map,
+                                                                   const PrepareOptions& options,
+                                                                   const StopCondition& stop = {});
 
   const Map& map() const { return map_; }  // Inflated by the robot radius.
   const PrepareOptions& options() const { return options_; }
@@ -48,6 +49,12 @@ class PreparedMap {
   // Built on first call (thread-safe); later calls return the same graph.
   const VisibilityGraph& visibility() const;
   bool visibility_built() const;
+  // The visibility graph for dp_plus's corner search: visibility(), built on
+  // first call, when the map has at most kRefinementCorners convex corners
+  // (counted once, before any build); nullptr for larger maps, whose graph
+  // takes seconds to build (dp_plus then searches the corners per query).
+  static constexpr size_t kRefinementCorners = 8000;
+  const VisibilityGraph* refinement_visibility() const;
 
  private:
   PreparedMap() = default;
@@ -60,6 +67,8 @@ class PreparedMap {
   mutable absl::once_flag visibility_once_;
   mutable std::unique_ptr<VisibilityGraph> visibility_;
   mutable std::atomic<bool> visibility_ready_{false};
+  mutable absl::once_flag corners_once_;
+  mutable size_t convex_corners_ = 0;
 };
 
 }  // namespace dpnav

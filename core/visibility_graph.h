@@ -43,6 +43,13 @@ class VisibilityGraph {
   size_t num_nodes() const { return nodes_.size(); }
   size_t num_edges() const;  // Undirected.
   const std::vector<Vec2>& nodes() const { return nodes_; }
+  // Read access to the graph for dp_plus's bounded search
+  // (core/internal/dp_vis.cc): per node its tangent quadrants, and the CSR
+  // adjacency (edges of node v: edge_to()[edge_start()[v] .. edge_start()[v+1])).
+  const std::vector<uint8_t>& quadrants() const { return quadrants_; }
+  const std::vector<uint32_t>& edge_start() const { return edge_start_; }
+  const std::vector<uint32_t>& edge_to() const { return edge_to_; }
+  const std::vector<double>& edge_len() const { return edge_len_; }
   size_t BytesHeld() const;
 
  private:

@@ -21,6 +21,7 @@
 
 #include "core/internal/dp_corridor.h"
 #include "core/internal/dp_taut.h"
+#include "core/internal/dp_vis.h"
 
 namespace dpnav::internal {
 namespace {
@@ -61,11 +62,12 @@ void SortUnique(std::vector<Corner>* corners) {
 class Refiner {
  public:
   Refiner(const CollisionChecker& checker, const DpOptions& options, const DpPlusTuning& tuning,
-          PlanCounters* counters)
+          PlanCounters* counters, const VisibilityGraph* visibility)
       : checker_(checker),
         options_(options),
         tuning_(tuning),
         counters_(counters),
+        visibility_(visibility),
         view_(checker) {}
 
   ~Refiner() {
@@ -105,6 +107,36 @@ class Refiner {
     }
     double length = PathLength(best);
     *out = best;
+
+    // 2. With the map's visibility graph: the exact bounded search over it.
+    if (visibility_ != nullptr && length > (g - s).norm() * (1 + 1e-12)) {
+      VisSearchStats vs;
+      const bool shorter = BoundedVisibilitySearch(*visibility_, checker_, &view_, s, g, length,
+                                                   stop, &candidate_, &vs);
+      checks_ += vs.collision_checks;
+      iterations_ += 1;
+      if (vs.stopped != StopReason::kNone) {
+        *out = Dedup(best);
+        return FromStop(vs.stopped);
+      }
+      // The graph's edges were tested when it was built; the path is
+      // confirmed with the map's checker all the same (never an invalid path).
+      // Without a shorter path the taut one is the optimum. (A graph path
+      // that the checker rejects would be a bug; the corner search below
+      // then still runs.)
+      bool settled = !shorter;
+      if (shorter) {
+        checks_ += candidate_.size() - 1;
+        if (checker_.PathFree(candidate_) && PathLength(candidate_) < length) {
+          best.swap(candidate_);
+          settled = true;
+        }
+      }
+      if (settled) {
+        *out = Dedup(best);
+        return PlanOutcome::kOk;
+      }
+    }
 
     // 2. Global: the corners of the length ellipse; when there are too many,
     // the most promising ones plus those near the taut path.
@@ -186,6 +218,7 @@ class Refiner {
   const DpOptions& options_;
   const DpPlusTuning& tuning_;
   PlanCounters* counters_;
+  const VisibilityGraph* visibility_;
   ObstacleView view_;
   std::vector<Corner> corners_;
   Polyline candidate_, raw_;
@@ -198,8 +231,9 @@ class Refiner {
 
 PlanOutcome RefinePlus(const Polyline& initial, const CollisionChecker& checker,
                        const DpOptions& options, const DpPlusTuning& tuning,
-                       const StopCondition& stop, Polyline* out, PlanCounters* counters) {
-  Refiner refiner(checker, options, tuning, counters);
+                       const StopCondition& stop, Polyline* out, PlanCounters* counters,
+                       const VisibilityGraph* visibility) {
+  Refiner refiner(checker, options, tuning, counters, visibility);
   return refiner.Run(initial, stop, out);
 }
 

@@ -11,6 +11,7 @@
 #include "core/geometry.h"
 #include "core/plan_types.h"
 #include "core/stop_condition.h"
+#include "core/visibility_graph.h"
 
 namespace dpnav::internal {
 
@@ -33,10 +34,13 @@ struct DpPlusTuning {
   uint64_t local_relaxations = 60000;
 };
 
-// Same contract as RefineDpPlus.
+// Same contract as RefineDpPlus. With `visibility` (the map's prepared
+// visibility graph, built from the same map as `checker`), step 2 is the
+// exact bounded search over it (dp_vis.h) and step 3 is not needed.
 PlanOutcome RefinePlus(const Polyline& initial, const CollisionChecker& checker,
                        const DpOptions& options, const DpPlusTuning& tuning,
-                       const StopCondition& stop, Polyline* out, PlanCounters* counters);
+                       const StopCondition& stop, Polyline* out, PlanCounters* counters,
+                       const VisibilityGraph* visibility = nullptr);
 
 }  // namespace dpnav::internal
 

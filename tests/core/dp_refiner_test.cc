@@ -364,7 +364,73 @@ TEST(HullChainTest, WrapsTheBSide) {
 namespace dpnav {
 namespace {
 
-// dp_plus's faster grid segment test must answer exactly as the checker.
+// The grid checker's segment test as first written (a plain walk over the
+// cell-line crossings with std::floor / std::round and the point rule at
+// every piece and crossing): the checker's faster walk must answer exactly
+// as this does.
+class ReferenceGridTest {
+ public:
+  explicit ReferenceGridTest(const OccupancyGrid& g) : g_(g) {}
+
+  bool SegmentFree(const Vec2& a, const Vec2& b) const {
+    const Box bounds{g_.origin,
+                     g_.origin + Vec2(g_.width * g_.resolution, g_.height * g_.resolution)};
+    if (!bounds.ContainsClosed(a) || !bounds.ContainsClosed(b)) return false;
+    const Vec2 qa = (a - g_.origin) / g_.resolution, qb = (b - g_.origin) / g_.resolution;
+    if (!PointFree(qa.x(), qa.y()) || !PointFree(qb.x(), qb.y())) return false;
+    const double du = qb.x() - qa.x(), dv = qb.y() - qa.y();
+    if (std::abs(du) <= kEps && std::abs(dv) <= kEps) return true;
+    const int sx = du > 0 ? 1 : -1, sy = dv > 0 ? 1 : -1;
+    const bool moves_x = std::abs(du) > kEps, moves_y = std::abs(dv) > kEps;
+    double next_x =
+        moves_x ? (du > 0 ? std::floor(qa.x() + kEps) + 1 : std::ceil(qa.x() - kEps) - 1) : 0;
+    double next_y =
+        moves_y ? (dv > 0 ? std::floor(qa.y() + kEps) + 1 : std::ceil(qa.y() - kEps) - 1) : 0;
+    double t_prev = 0.0;
+    while (true) {
+      const double tx = moves_x ? (next_x - qa.x()) / du : INFINITY;
+      const double ty = moves_y ? (next_y - qa.y()) / dv : INFINITY;
+      const double t_next = std::min({tx, ty, 1.0});
+      if (t_next > t_prev) {
+        const double tm = 0.5 * (t_prev + t_next);
+        if (!PointFree(qa.x() + du * tm, qa.y() + dv * tm)) return false;
+      }
+      if (t_next >= 1.0) break;
+      if (!PointFree(qa.x() + du * t_next, qa.y() + dv * t_next)) return false;
+      if (tx <= t_next + 1e-15) next_x += sx;
+      if (ty <= t_next + 1e-15) next_y += sy;
+      t_prev = t_next;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr double kEps = 1e-9;
+  bool B(int i, int j) const { return g_.Blocked(i, j); }
+  bool PointFree(double u, double v) const {
+    if (!(u >= -kEps && v >= -kEps && u <= g_.width + kEps && v <= g_.height + kEps)) return false;
+    const double ru = std::round(u), rv = std::round(v);
+    const bool on_x = std::abs(u - ru) <= kEps, on_y = std::abs(v - rv) <= kEps;
+    if (on_x && on_y) {
+      const int i = static_cast<int>(ru), j = static_cast<int>(rv);
+      const bool a = B(i - 1, j - 1), b = B(i, j - 1), c = B(i - 1, j), d = B(i, j);
+      return !((a && b && c && d) || (a && d && !b && !c) || (b && c && !a && !d));
+    }
+    if (on_x) {
+      const int i = static_cast<int>(ru), j = static_cast<int>(std::floor(v));
+      return !(B(i - 1, j) && B(i, j));
+    }
+    if (on_y) {
+      const int i = static_cast<int>(std::floor(u)), j = static_cast<int>(rv);
+      return !(B(i, j - 1) && B(i, j));
+    }
+    return !B(static_cast<int>(std::floor(u)), static_cast<int>(std::floor(v)));
+  }
+  const OccupancyGrid& g_;
+};
+
+// The checker's grid segment test answers exactly as the reference walk, and
+// dp_plus's view of it as the checker.
 TEST(ObstacleViewTest, GridSegmentTestMatchesTheChecker) {
   std::mt19937 rng(5);
   int blocked_seen = 0, free_seen = 0;
@@ -380,6 +446,7 @@ TEST(ObstacleViewTest, GridSegmentTestMatchesTheChecker) {
     g.blocked.resize(static_cast<size_t>(g.width) * g.height);
     for (auto& c : g.blocked) c = occupied(rng);
     GridCollisionChecker checker(g);
+    const ReferenceGridTest reference(g);
     internal::ObstacleView view(checker);
     std::uniform_int_distribution<int> ix(0, g.width), iy(0, g.height);
     std::uniform_real_distribution<double> ux(0, g.width), uy(0, g.height);
@@ -404,13 +471,22 @@ TEST(ObstacleViewTest, GridSegmentTestMatchesTheChecker) {
     for (int k = 0; k < 3000; ++k) {
       const Vec2 a = point(k % 4);
       Vec2 b = point((k / 4) % 4);
+      if (k % 11 == 0) {
+        // Just off a line: inside and outside the tolerances the walk uses.
+        const double tiny[] = {1e-10, -1e-10, 5e-7, -5e-7, 2e-6, -2e-6};
+        b += Vec2(tiny[k % 6], tiny[(k / 6) % 6]) * g.resolution;
+        if (!checker.bounds().ContainsClosed(b)) b = a;
+      }
       if (k % 5 == 0) b = Vec2(a.x(), b.y());  // Axis-aligned.
       if (k % 7 == 0) {
         // Diagonal through vertices.
         const int n = 1 + k % 4;
         b = a + Vec2(n, (k % 2 ? n : -n)) * g.resolution;
       }
-      const bool want = checker.SegmentFree(a, b);
+      const bool want = reference.SegmentFree(a, b);
+      ASSERT_EQ(checker.SegmentFree(a, b), want)
+          << "trial " << trial << " a=(" << a.x() << "," << a.y() << ") b=(" << b.x() << ","
+          << b.y() << ")";
       ASSERT_EQ(view.SegmentFree(a, b), want) << "trial " << trial << " a=(" << a.x() << ","
                                               << a.y() << ") b=(" << b.x() << "," << b.y() << ")";
       (want ? free_seen : blocked_seen)++;
