@@ -177,21 +177,24 @@ def section_scaling(results, plot_name):
     for series in ("paper", "random", "movingai"):
         for cells, t, label in prepare.get(series, []):
             b = runs.get(f"Scale/Prepare/{series}/{label}", {})
-            q = {}
+            q, ratio = {}, {}
             failed = 0
             vis_nodes = 0
             for planner in ("dp_plus", "skeleton", "visibility"):
                 qb = runs.get(f"Scale/Query/{series}/{label}/{planner}")
                 if qb and "error_message" not in qb:
                     q[planner] = qb.get("median_us")
+                    ratio[planner] = qb.get("ratio_mean")
                     failed += int(qb.get("failed", 0))
                     vis_nodes = max(vis_nodes, int(qb.get("vis_nodes", 0)))
             rows.append([series, label, f"{int(b.get('raster_w', 0))}x{int(b.get('raster_h', 0))}",
                          fmt(cells), fmt(t), fmt(q.get("dp_plus")), fmt(q.get("skeleton")),
-                         fmt(q.get("visibility")), int(b.get("vertices", 0)), vis_nodes, failed])
+                         fmt(q.get("visibility")), fmt(ratio.get("dp_plus"), 4),
+                         fmt(ratio.get("skeleton"), 4), int(b.get("vertices", 0)), vis_nodes,
+                         failed])
     out.append(table(["series", "map", "raster", "cells", "prepare ms", "dp_plus us",
-                      "skeleton us", "visibility us", "S-graph vertices", "V-graph nodes",
-                      "failed queries"], rows, 3))
+                      "skeleton us", "visibility us", "dp_plus len/opt", "skeleton len/opt",
+                      "S-graph vertices", "V-graph nodes", "failed queries"], rows, 3))
     slopes = []
     for series, pts in sorted(prepare.items()):
         s = loglog_slope(pts)

@@ -13,7 +13,8 @@
 # Parts: 1 preparation (bench/thinning_benchmark) and the skimage / OpenCV
 # reference thinning (if a bench/*reference* script and the Python packages
 # are there), 2 per-query (bench/planner_benchmark), 3 scaling
-# (bench/scaling_benchmark + bench/plot_scaling.py -> scaling.svg),
+# (bench/scaling_benchmark + bench/plot_scaling.py -> scaling.svg, or
+# scaling-quick.svg with --quick; beside the report),
 # 4 end to end (bench/e2e_sweep.sh, if present), 5 memory
 # (bench/memory_benchmark), overload (bench/overload*.sh, if present).
 # A part whose data (../shared) or reference package is missing is skipped
@@ -150,7 +151,9 @@ fi
 
 if want queries; then bench planner planner_benchmark "${QUERY_FLAGS[@]}"; fi
 
-PLOT="$(dirname "$OUT")/scaling.svg"
+# Quick runs draw their own plot, so the committed full-run plot stays in
+# step with the figures in bench/README.md.
+PLOT="$(dirname "$OUT")/scaling$([[ $QUICK -eq 1 ]] && echo -quick).svg"
 if want scaling; then
   if bench scaling scaling_benchmark "${SCALE_FLAGS[@]}"; then
     if "$PY" -c 'import matplotlib' 2> /dev/null; then
