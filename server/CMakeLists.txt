@@ -22,6 +22,7 @@ add_library(dpnav_server_lib STATIC
   metrics.cc
   metrics_http.cc
   planner_service.cc
+  render_handler.cc
   request_recorder.cc
   request_validation.cc
   server.cc

@@ -7,6 +7,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "core/planner.h"
+#include "server/render_handler.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
 #include "spdlog/spdlog.h"
@@ -318,6 +319,23 @@ grpc::ServerUnaryReactor* PlannerService::Ping(grpc::CallbackServerContext* ctx,
     return call;
   }
   Enqueue(deps_.plan_pool, call, [call] { call->Reply(grpc::Status::OK); });
+  return call;
+}
+
+grpc::ServerUnaryReactor* PlannerService::RenderPath(grpc::CallbackServerContext* ctx,
+                                                     const v1::RenderPathRequest* request,
+                                                     v1::RenderPathResponse* response) {
+  auto* call = new Call(this, "RenderPath", ctx);
+  grpc::Status s = CheckServing();
+  if (s.ok()) s = ToGrpcStatus(CheckRenderPath(*request));
+  if (!s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.plan_pool, call, [this, call, request, response] {
+    call->Reply(RenderPathJob(*deps_.registry, deps_.metrics, *request, call->Stop(),
+                              call->arrival(), response));
+  });
   return call;
 }
 

@@ -83,6 +83,10 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
                                          v1::ValidatePathResponse* response) override;
   grpc::ServerUnaryReactor* Ping(grpc::CallbackServerContext* ctx, const v1::PingRequest* request,
                                  v1::PingResponse* response) override;
+  // On the planning pool; the work is server/render_handler.h.
+  grpc::ServerUnaryReactor* RenderPath(grpc::CallbackServerContext* ctx,
+                                       const v1::RenderPathRequest* request,
+                                       v1::RenderPathResponse* response) override;
 
  private:
   class Call;

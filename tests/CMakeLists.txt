@@ -53,3 +53,15 @@ if(DPNAV_BUILD_SERVER AND TARGET dpnav_client)
   endif()
   dpnav_add_tests(client)
 endif()
+
+# RenderPath over gRPC and `dpnav --server ADDR render`: they parse the SVG
+# with expat (tests/testing/svg_check.h); the CLI test runs the dpnav binary.
+foreach(t server_render_test cli_render_test)
+  if(TARGET ${t})
+    find_package(EXPAT REQUIRED)
+    target_link_libraries(${t} PRIVATE EXPAT::EXPAT)
+  endif()
+endforeach()
+if(TARGET cli_render_test)
+  add_dependencies(cli_render_test dpnav)
+endif()
