@@ -102,7 +102,8 @@ fi
 
 E2E_SCRIPT="$ROOT/bench/e2e_sweep.sh"
 OVERLOAD_SCRIPT="$(ls "$ROOT"/bench/overload*.sh 2>/dev/null | head -1)"
-REFERENCE_SCRIPT="$(ls "$ROOT"/bench/*reference*.py "$ROOT"/bench/*skimage*.py 2>/dev/null | head -1)"
+REFERENCE_SCRIPT="$(ls "$ROOT"/bench/prep_reference.py "$ROOT"/bench/*reference*.py \
+  "$ROOT"/bench/*skimage*.py 2>/dev/null | head -1)"
 
 if [[ $DO_BUILD -eq 1 ]]; then
   targets=(thinning_benchmark planner_benchmark scaling_benchmark memory_benchmark)
@@ -119,6 +120,18 @@ if [[ $DO_BUILD -eq 1 ]]; then
     { echo "run_all.sh: build failed (see $RESULTS/build.log)" >&2; exit 1; }
 fi
 
+# SCRIPT_ARGS for another engineer's script, from the options its source
+# mentions (never run it just to ask): the build directory and quick mode.
+# BUILD_DIR is also in its environment.
+script_args() {
+  local help
+  help="$(cat "$1")"
+  SCRIPT_ARGS=()
+  [[ "$help" == *--build-dir* ]] && SCRIPT_ARGS+=(--build-dir "$BUILD")
+  [[ $QUICK -eq 1 && "$help" == *--quick* ]] && SCRIPT_ARGS+=(--quick)
+  return 0
+}
+
 have_shared() { [[ -d "$SHARED/maps" && -d "$SHARED/worlds" ]]; }
 have_shared || skip "shared" "$SHARED is absent: benchmarks run only their generated maps"
 
@@ -132,7 +145,17 @@ bench() {  # bench NAME BINARY FLAGS...: Google Benchmark with JSON output
     --benchmark_out_format=json "$@"
 }
 
-if want preparation; then bench thinning thinning_benchmark "${PREP_FLAGS[@]}"; fi
+# The reference script times skimage / OpenCV on the very rasters the
+# thinning benchmark thins: it writes them as PGM files when asked.
+RASTERS="$RESULTS/rasters"
+if want preparation; then
+  if want reference && [[ -n "$REFERENCE_SCRIPT" ]]; then
+    mkdir -p "$RASTERS"
+    export DPNAV_DUMP_RASTERS="$RASTERS"
+  fi
+  bench thinning thinning_benchmark "${PREP_FLAGS[@]}"
+  unset DPNAV_DUMP_RASTERS
+fi
 
 if want reference; then
   if [[ -z "$REFERENCE_SCRIPT" ]]; then
@@ -142,8 +165,15 @@ if want reference; then
   elif ! have_shared; then
     skip reference "$SHARED is absent"
   else
+    # Its flags, as far as its source mentions them: the raster folder, quick mode.
+    ref_help="$(cat "$REFERENCE_SCRIPT")"
     ref_args=()
-    [[ $QUICK -eq 1 ]] && ref_args=(--quick)
+    if [[ -n "$(ls "$RASTERS" 2>/dev/null)" ]]; then
+      if [[ "$ref_help" == *--rasters* ]]; then ref_args+=(--rasters "$RASTERS")
+      elif [[ "$ref_help" == *--dir* ]]; then ref_args+=(--dir "$RASTERS")
+      else ref_args+=("$RASTERS"); fi
+    fi
+    [[ $QUICK -eq 1 && "$ref_help" == *--quick* ]] && ref_args+=(--quick)
     run reference "$STEP_LIMIT" "$PY" "$REFERENCE_SCRIPT" "${ref_args[@]}" &&
       cp "$RESULTS/reference.log" "$RESULTS/reference.out"
   fi
@@ -170,8 +200,8 @@ if want e2e; then
   elif ! have_shared; then
     skip e2e "$SHARED is absent"
   else
-    e2e_args=()
-    [[ $QUICK -eq 1 ]] && e2e_args=(--quick)
+    script_args "$E2E_SCRIPT"
+    e2e_args=("${SCRIPT_ARGS[@]}")
     run e2e "$STEP_LIMIT" env BUILD_DIR="$BUILD" bash "$E2E_SCRIPT" "${e2e_args[@]}" &&
       cp "$RESULTS/e2e.log" "$RESULTS/e2e.out"
   fi
@@ -183,8 +213,8 @@ if want overload; then
   if [[ -z "$OVERLOAD_SCRIPT" ]]; then
     skip overload "no bench/overload*.sh script"
   else
-    ov_args=()
-    [[ $QUICK -eq 1 ]] && ov_args=(--quick)
+    script_args "$OVERLOAD_SCRIPT"
+    ov_args=("${SCRIPT_ARGS[@]}")
     run overload "$STEP_LIMIT" env BUILD_DIR="$BUILD" bash "$OVERLOAD_SCRIPT" "${ov_args[@]}" &&
       cp "$RESULTS/overload.log" "$RESULTS/overload.out"
   fi
