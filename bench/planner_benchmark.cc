@@ -8,8 +8,22 @@
 // when it is absent.
 //
 //   build-*/bench/planner_benchmark --benchmark_filter=rect-230
+//
+// Quality mode (no Google Benchmark run): every paper world and every
+// MovingAI scenario file, the first N queries each, all four planners
+// interleaved query by query (so load hits them alike); per file and
+// planner: queries, paths found, paths the checker rejects, mean and max
+// length / optimum, median and p99 time per query (each query timed
+// `reps` times, the fastest kept), and the median time over visibility's
+// on the same file. A markdown table on stdout.
+//
+//   build-*/bench/planner_benchmark --quality [--limit=200] [--reps=3]
+//       [--planners=dp_plus,dp,skeleton,visibility] [--only=SUBSTRING]
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -156,10 +170,214 @@ void Register() {
   }
 }
 
+// --- Quality mode ------------------------------------------------------
+
+struct QualityArgs {
+  size_t limit = 200;
+  int reps = 3;
+  std::vector<PlannerKind> planners = {PlannerKind::kDpPlus, PlannerKind::kDp,
+                                       PlannerKind::kSkeleton, PlannerKind::kVisibility};
+  std::string only;
+};
+
+struct Tally {
+  int queries = 0, found = 0, invalid = 0, below_optimum = 0;
+  double sum = 0, max = 0;
+  std::vector<double> us;
+};
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+}
+
+// One scenario file: all planners, query by query. Returns false when the
+// files cannot be read.
+bool QualityFile(const std::string& name, const std::string& map_path, const std::string& scen_path,
+                 const QualityArgs& args) {
+  auto map = ReadMapFile(map_path);
+  auto format = MapFormatFromPath(map_path);
+  auto scen = ReadScenarioFile(scen_path);
+  if (!map.ok() || !format.ok() || !scen.ok()) {
+    std::fprintf(stderr, "skipping %s: cannot read it\n", name.c_str());
+    return false;
+  }
+  std::vector<OptimalEntry> optimal;
+  if (*format == MapFormat::kMovingAi) {
+    auto csv = ReadOptimalCsv(scen_path + ".optimal.csv");
+    if (!csv.ok()) {
+      std::fprintf(stderr, "skipping %s: no optimal.csv\n", name.c_str());
+      return false;
+    }
+    optimal = *std::move(csv);
+  }
+  auto prepared = PreparedMap::Create(*map, PrepareOptions{});
+  if (!prepared.ok()) {
+    std::fprintf(stderr, "skipping %s: %s\n", name.c_str(),
+                 std::string(prepared.status().message()).c_str());
+    return false;
+  }
+  const PreparedMap& pm = **prepared;
+  // The lazily built graphs are per-map preparation, not per-query work.
+  const auto tv = std::chrono::steady_clock::now();
+  pm.visibility();
+  pm.refinement_visibility();
+  const double vis_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tv).count();
+  std::vector<Tally> tally(args.planners.size());
+  for (size_t k = 0; k < scen->size() && k < args.limit; ++k) {
+    const auto [s, g] = QueryPoints(*format, (*scen)[k]);
+    const double best = *format == MapFormat::kMovingAi ? optimal[k].optimal : (*scen)[k].optimal;
+    for (size_t p = 0; p < args.planners.size(); ++p) {
+      PlanRequest req;
+      req.start = s;
+      req.goal = g;
+      req.planner = args.planners[p];
+      PlanResult r;
+      double fastest = INFINITY;
+      for (int rep = 0; rep < args.reps; ++rep) {
+        const auto t0 = std::chrono::steady_clock::now();
+        r = Plan(pm, req);
+        fastest = std::min(fastest, std::chrono::duration<double, std::micro>(
+                                        std::chrono::steady_clock::now() - t0)
+                                        .count());
+      }
+      Tally& t = tally[p];
+      ++t.queries;
+      t.us.push_back(fastest);
+      if (!r.ok()) continue;
+      ++t.found;
+      if (r.path.front() != s || r.path.back() != g || !pm.checker().PathFree(r.path)) {
+        ++t.invalid;
+      }
+      if (best > 0) {
+        const double ratio = r.length / best;
+        if (ratio < 1 - 1e-7) ++t.below_optimum;
+        t.sum += ratio;
+        t.max = std::max(t.max, ratio);
+      }
+    }
+  }
+  double vis_median = 0;
+  for (size_t p = 0; p < args.planners.size(); ++p) {
+    if (args.planners[p] == PlannerKind::kVisibility) vis_median = Percentile(tally[p].us, 0.5);
+  }
+  for (size_t p = 0; p < args.planners.size(); ++p) {
+    const Tally& t = tally[p];
+    const double median = Percentile(t.us, 0.5);
+    std::printf("| %s | %s | %d | %d | %d | %.5f | %.4f | %.1f | %.1f | %s |\n", name.c_str(),
+                std::string(PlannerKindName(args.planners[p])).c_str(), t.queries, t.found,
+                t.invalid + t.below_optimum, t.found > 0 ? t.sum / t.found : 0.0, t.max, median,
+                Percentile(t.us, 0.99),
+                vis_median > 0 ? (std::to_string(median / vis_median).substr(0, 5)).c_str() : "-");
+  }
+  std::fflush(stdout);
+  std::fprintf(stderr, "%s: prepare %.1f ms, visibility graph %.1f ms\n", name.c_str(),
+               pm.stats().prepare_ms, vis_ms);
+  return true;
+}
+
+int RunQuality(const QualityArgs& args) {
+  const std::string dir = SharedDir();
+  if (dir.empty()) {
+    std::fprintf(stderr, "../shared is absent (set DPNAV_SHARED_DIR)\n");
+    return 1;
+  }
+  struct File {
+    std::string name, map, scen;
+  };
+  std::vector<File> files;
+  namespace fs = std::filesystem;
+  std::vector<fs::path> paper, movingai;
+  for (const auto& e : fs::directory_iterator(dir + "/worlds/paper")) {
+    if (e.path().extension() == ".scen") paper.push_back(e.path());
+  }
+  for (const auto& e : fs::directory_iterator(dir + "/maps/movingai")) {
+    if (e.path().extension() == ".scen") movingai.push_back(e.path());
+  }
+  std::sort(paper.begin(), paper.end());
+  std::sort(movingai.begin(), movingai.end());
+  for (const fs::path& scen : paper) {
+    fs::path map = scen;
+    map.replace_extension(".json");
+    files.push_back({scen.stem().string(), map.string(), scen.string()});
+  }
+  for (const fs::path& scen : movingai) {
+    const std::string base = scen.filename().string();
+    std::string map;
+    for (const char* suffix : {".map.scen", "-random-1.scen", "-even-1.scen"}) {
+      const size_t n = std::strlen(suffix);
+      if (map.empty() && base.size() > n && base.compare(base.size() - n, n, suffix) == 0) {
+        map = base.substr(0, base.size() - n) + ".map";
+      }
+    }
+    if (map.empty()) continue;
+    files.push_back(
+        {base.substr(0, base.size() - 5), (scen.parent_path() / map).string(), scen.string()});
+  }
+  std::printf(
+      "| scenario file | planner | queries | found | invalid | mean len/opt | max len/opt | "
+      "median us | p99 us | median / visibility "
+      "|\n|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const File& f : files) {
+    if (!args.only.empty() && f.name.find(args.only) == std::string::npos) continue;
+    QualityFile(f.name, f.map, f.scen, args);
+  }
+  return 0;
+}
+
+// Parses the quality flags; false when --quality is absent.
+bool ParseQuality(int argc, char** argv, QualityArgs* args, bool* bad) {
+  bool quality = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* flag, std::string* out) {
+      const std::string f = std::string(flag) + "=";
+      if (a.compare(0, f.size(), f) != 0) return false;
+      *out = a.substr(f.size());
+      return true;
+    };
+    std::string v;
+    if (a == "--quality") {
+      quality = true;
+    } else if (value("--limit", &v)) {
+      args->limit = static_cast<size_t>(std::atol(v.c_str()));
+    } else if (value("--reps", &v)) {
+      args->reps = std::max(1, std::atoi(v.c_str()));
+    } else if (value("--only", &v)) {
+      args->only = v;
+    } else if (value("--planners", &v)) {
+      args->planners.clear();
+      size_t at = 0;
+      while (at <= v.size()) {
+        const size_t comma = std::min(v.find(',', at), v.size());
+        auto kind = ParsePlannerKind(v.substr(at, comma - at));
+        if (!kind.ok()) {
+          std::fprintf(stderr, "%s\n", std::string(kind.status().message()).c_str());
+          *bad = true;
+          return true;
+        }
+        args->planners.push_back(*kind);
+        at = comma + 1;
+      }
+    } else if (quality) {
+      std::fprintf(stderr, "unknown flag %s\n", a.c_str());
+      *bad = true;
+    }
+  }
+  return quality;
+}
+
 }  // namespace
 }  // namespace dpnav
 
 int main(int argc, char** argv) {
+  {
+    dpnav::QualityArgs args;
+    bool bad = false;
+    if (dpnav::ParseQuality(argc, argv, &args, &bad)) return bad ? 2 : dpnav::RunQuality(args);
+  }
   dpnav::Register();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -105,7 +105,7 @@ bool BoundedVisibilitySearch(const VisibilityGraph& graph, const CollisionChecke
                              const StopCondition& stop, Polyline* out, VisSearchStats* stats) {
   const std::vector<Vec2>& nodes = graph.nodes();
   const uint32_t n = static_cast<uint32_t>(nodes.size());
-  if (n == 0 || !(bound > 0)) return false;
+  if (!(bound > 0)) return false;
   const std::vector<uint8_t>& quadrants = graph.quadrants();
   const std::vector<uint32_t>& edge_start = graph.edge_start();
   const std::vector<uint32_t>& edge_to = graph.edge_to();
@@ -113,6 +113,15 @@ bool BoundedVisibilitySearch(const VisibilityGraph& graph, const CollisionChecke
   // Strict improvement only (guards against rounding ties with the bound).
   const double limit = bound * (1 - 1e-12);
   const Box ell = EllipseBounds(s, g, bound);
+  // The straight segment first (it is no graph edge).
+  if ((g - s).norm() < limit) {
+    ++stats->collision_checks;
+    if (checker.SegmentFree(s, g)) {
+      *out = {s, g};
+      return true;
+    }
+  }
+  if (n == 0) return false;
   Scratch& sc = ThreadScratch();
   sc.Reset(n + 1);
   const uint32_t goal_id = n;

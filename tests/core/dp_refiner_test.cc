@@ -16,6 +16,7 @@
 #include "core/planner.h"
 #include "core/prepared_map.h"
 #include "core/scenario.h"
+#include "core/visibility_graph.h"
 #include "gtest/gtest.h"
 #include "testing/brute_force.h"
 #include "testing/test_support.h"
@@ -340,6 +341,82 @@ TEST(RefineDpPlusTest, GridNeverSqueezesThroughADiagonalPinch) {
   ASSERT_EQ(RefineDpPlus(init, *checker, Paper(1, 200), {}, &out, nullptr), PlanOutcome::kOk);
   EXPECT_TRUE(checker->PathFree(out));
   EXPECT_LT(PathLength(out), PathLength(init));
+}
+
+// With the map's visibility graph, dp_plus moves a path that passes the
+// wrong side of obstacles to the exact optimum (the visibility planner's).
+TEST(RefineDpPlusTest, WithTheVisibilityGraphReachesTheOptimum) {
+  std::mt19937 rng(11);
+  int improved = 0, queries = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    Map map;
+    if (trial % 2 == 0) {
+      map = RandomRectWorld(&rng, 100, 14, 25);
+    } else {
+      OccupancyGrid g;
+      g.width = g.height = 40;
+      std::bernoulli_distribution occupied(0.22);
+      g.blocked.resize(static_cast<size_t>(g.width) * g.height);
+      for (auto& c : g.blocked) c = occupied(rng);
+      map = g;
+    }
+    auto checker = MakeCollisionChecker(map);
+    auto graph = VisibilityGraph::Build(map, *checker);
+    ASSERT_TRUE(graph.ok()) << graph.status();
+    const DpOptions options = Paper(trial % 2 == 0 ? 100 / 130.0 : 1, 200);
+    for (int q = 0; q < 4; ++q) {
+      const Vec2 s = RandomFreePoint(&rng, *checker), g = RandomFreePoint(&rng, *checker);
+      const Polyline init = LatticePath(*checker, s, g, 12);
+      if (init.empty()) continue;
+      Polyline best;
+      ASSERT_EQ(graph->ShortestPath(s, g, *checker, {}, &best, nullptr), PlanOutcome::kOk);
+      Polyline out;
+      PlanCounters counters;
+      ASSERT_EQ(RefineDpPlus(init, *checker, options, {}, &out, &counters, &*graph),
+                PlanOutcome::kOk);
+      ++queries;
+      ASSERT_TRUE(testing::IsValidPath(map, out).ok()) << "trial " << trial << " query " << q;
+      EXPECT_EQ(out.front(), s);
+      EXPECT_EQ(out.back(), g);
+      EXPECT_NEAR(PathLength(out), PathLength(best), 1e-9 * PathLength(best))
+          << "trial " << trial << " query " << q;
+      // Without the graph the same refinement is never shorter than that.
+      Polyline plain;
+      ASSERT_EQ(RefineDpPlus(init, *checker, options, {}, &plain, nullptr), PlanOutcome::kOk);
+      EXPECT_GE(PathLength(plain), PathLength(out) - 1e-9);
+      if (PathLength(plain) > PathLength(out) + 1e-9) ++improved;
+    }
+  }
+  EXPECT_GT(queries, 60);
+  std::printf("graph search shorter than the per-query corner search on %d of %d\n", improved,
+              queries);
+}
+
+// Maps with more corners than PreparedMap::kRefinementCorners get no graph
+// for dp_plus (its build would take seconds); dp_plus still plans there.
+TEST(RefineDpPlusTest, LargeMapsPlanWithoutTheGraph) {
+  OccupancyGrid big;
+  big.width = big.height = 150;
+  big.blocked.assign(static_cast<size_t>(big.width) * big.height, 0);
+  for (int j = 1; j < big.height; j += 3)
+    for (int i = 1; i < big.width; i += 3) big.blocked[static_cast<size_t>(j) * big.width + i] = 1;
+  auto prepared = PreparedMap::Create(big, PrepareOptions{});
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  EXPECT_EQ((*prepared)->refinement_visibility(), nullptr);
+  EXPECT_FALSE((*prepared)->visibility_built());
+  PlanRequest req;
+  req.start = Vec2(0.5, 0.5);
+  req.goal = Vec2(147.5, 96.5);
+  req.planner = PlannerKind::kDpPlus;
+  const PlanResult r = Plan(**prepared, req);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_TRUE(testing::IsValidPath((*prepared)->map(), r.path).ok());
+  EXPECT_LE(r.length, r.initial_length + 1e-9);
+
+  RectWorld small{"w", 10, 10, {Box{Vec2(4, 2), Vec2(6, 8)}}};
+  auto prepared_small = PreparedMap::Create(small, PrepareOptions{});
+  ASSERT_TRUE(prepared_small.ok());
+  EXPECT_NE((*prepared_small)->refinement_visibility(), nullptr);
 }
 
 TEST(HullChainTest, WrapsTheBSide) {
