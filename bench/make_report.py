@@ -110,8 +110,8 @@ def section_preparation(results):
     ref = read(os.path.join(results, "reference.out"))
     out.append("")
     if ref is not None:
-        out += ["Reference thinning (skimage / OpenCV), same run:", "", "```",
-                ref.strip()[-6000:], "```"]
+        out += ["Reference thinning (skimage / OpenCV) on the same rasters, same run:", ""]
+        out += script_output(ref)
     else:
         out.append(skipped_note(results, "reference"))
     return out + [""]
@@ -239,12 +239,22 @@ def section_memory(results):
     return out + [""]
 
 
+def script_output(text, limit=8000):
+    """Another script's stdout: as it is when it is Markdown (has a table), else fenced."""
+    text = text.strip()
+    if len(text) > limit:
+        text = "...\n" + text[-limit:]
+    if "|---" in text:
+        return [text]
+    return ["```", text, "```"]
+
+
 def section_script(results, key, title, script):
     out = [f"## {title}", ""]
     text = read(os.path.join(results, key + ".out"))
     if text is None:
         return out + [skipped_note(results, key), ""]
-    out += [f"Output of `{script}` (last lines):", "", "```", text.strip()[-8000:], "```", ""]
+    out += [f"Output of `{script}`:", ""] + script_output(text) + [""]
     return out
 
 

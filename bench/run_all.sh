@@ -71,6 +71,23 @@ run() {
   return $rc
 }
 
+# run_md NAME TIMEOUT CMD...: as run, but stdout (the script's markdown) goes
+# to $RESULTS/NAME.out and only stderr to NAME.log.
+run_md() {
+  local name="$1" limit="$2"; shift 2
+  local t0=$SECONDS rc
+  echo "run_all.sh: [$name] $*" >&2
+  timeout "$limit" "$@" > "$RESULTS/$name.out" 2> "$RESULTS/$name.log"
+  rc=$?
+  printf '%3d %5ds  %s\n' "$rc" $((SECONDS - t0)) "${*/#$ROOT\//}" >> "$RESULTS/commands.log"
+  if [[ $rc -ne 0 ]]; then
+    echo "run_all.sh: [$name] failed with status $rc (see $RESULTS/$name.log)" >&2
+    { echo; echo "(exit status $rc; stderr, last lines:)"; tail -20 "$RESULTS/$name.log"; } \
+      >> "$RESULTS/$name.out"
+  fi
+  return $rc
+}
+
 # Machine, date and commit, before the load of our own runs.
 {
   echo "date:        $(date -u '+%Y-%m-%d %H:%M:%S UTC')"
@@ -127,7 +144,12 @@ script_args() {
   local help
   help="$(cat "$1")"
   SCRIPT_ARGS=()
-  [[ "$help" == *--build-dir* ]] && SCRIPT_ARGS+=(--build-dir "$BUILD")
+  if [[ "$help" == *--build-dir* ]]; then SCRIPT_ARGS+=(--build-dir "$BUILD")
+  elif [[ "$help" == *"--build "* || "$help" == *"--build)"* ]]; then SCRIPT_ARGS+=(--build "$BUILD"); fi
+  # Quick mode: the script's own --quick, else shorter runs if it has --duration.
+  if [[ $QUICK -eq 1 && "$help" != *--quick* && "$help" == *--duration* ]]; then
+    SCRIPT_ARGS+=(--duration 2)
+  fi
   [[ $QUICK -eq 1 && "$help" == *--quick* ]] && SCRIPT_ARGS+=(--quick)
   return 0
 }
@@ -174,8 +196,7 @@ if want reference; then
       else ref_args+=("$RASTERS"); fi
     fi
     [[ $QUICK -eq 1 && "$ref_help" == *--quick* ]] && ref_args+=(--quick)
-    run reference "$STEP_LIMIT" "$PY" "$REFERENCE_SCRIPT" "${ref_args[@]}" &&
-      cp "$RESULTS/reference.log" "$RESULTS/reference.out"
+    run_md reference "$STEP_LIMIT" "$PY" "$REFERENCE_SCRIPT" "${ref_args[@]}"
   fi
 fi
 
@@ -202,8 +223,7 @@ if want e2e; then
   else
     script_args "$E2E_SCRIPT"
     e2e_args=("${SCRIPT_ARGS[@]}")
-    run e2e "$STEP_LIMIT" env BUILD_DIR="$BUILD" bash "$E2E_SCRIPT" "${e2e_args[@]}" &&
-      cp "$RESULTS/e2e.log" "$RESULTS/e2e.out"
+    run_md e2e "$STEP_LIMIT" env BUILD_DIR="$BUILD" bash "$E2E_SCRIPT" "${e2e_args[@]}"
   fi
 fi
 
@@ -215,8 +235,7 @@ if want overload; then
   else
     script_args "$OVERLOAD_SCRIPT"
     ov_args=("${SCRIPT_ARGS[@]}")
-    run overload "$STEP_LIMIT" env BUILD_DIR="$BUILD" bash "$OVERLOAD_SCRIPT" "${ov_args[@]}" &&
-      cp "$RESULTS/overload.log" "$RESULTS/overload.out"
+    run_md overload "$STEP_LIMIT" env BUILD_DIR="$BUILD" bash "$OVERLOAD_SCRIPT" "${ov_args[@]}"
   fi
 fi
 
