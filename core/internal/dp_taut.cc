@@ -485,52 +485,6 @@ int ObstacleView::BlockingBox(const Vec2& a, const Vec2& b) const {
   return -1;
 }
 
-namespace {
-
-// The checker's tolerance, in cell units, for "on a grid line".
-constexpr double kLineEps = 1e-9;
-
-// floor and "near an integer" for values >= -1 (cell coordinates), by
-// integer conversion (std::floor / std::round are library calls without
-// SSE4.1).
-inline double FloorNonNeg(double v) {
-  const double t = static_cast<double>(static_cast<int64_t>(v));
-  return t > v ? t - 1 : t;
-}
-inline bool NearInt(double v, double* r) {
-  *r = FloorNonNeg(v + 0.5);
-  return std::abs(v - *r) <= kLineEps;
-}
-
-}  // namespace
-
-bool ObstacleView::GridPointFree(double u, double v) const {
-  const OccupancyGrid& g = grid_->grid();
-  if (!(u >= -kLineEps && v >= -kLineEps && u <= g.width + kLineEps && v <= g.height + kLineEps)) {
-    return false;
-  }
-  double ru, rv;
-  const bool on_x = NearInt(u, &ru), on_y = NearInt(v, &rv);
-  if (on_x && on_y) {
-    const int i = static_cast<int>(ru), j = static_cast<int>(rv);
-    const bool a = g.Blocked(i - 1, j - 1), b = g.Blocked(i, j - 1);
-    const bool c = g.Blocked(i - 1, j), d = g.Blocked(i, j);
-    if (a && b && c && d) return false;
-    if (a && d && !b && !c) return false;
-    if (b && c && !a && !d) return false;
-    return true;
-  }
-  if (on_x) {
-    const int i = static_cast<int>(ru), j = static_cast<int>(FloorNonNeg(v));
-    return !(g.Blocked(i - 1, j) && g.Blocked(i, j));
-  }
-  if (on_y) {
-    const int i = static_cast<int>(FloorNonNeg(u)), j = static_cast<int>(rv);
-    return !(g.Blocked(i, j - 1) && g.Blocked(i, j));
-  }
-  return !g.Blocked(static_cast<int>(FloorNonNeg(u)), static_cast<int>(FloorNonNeg(v)));
-}
-
 Box ObstacleView::RunBox(int i, int j) const {
   const OccupancyGrid& g = grid_->grid();
   constexpr int kCap = 64;
@@ -561,70 +515,30 @@ bool ObstacleView::SegmentFree(const Vec2& a, const Vec2& b, Box* blocker, bool*
     return false;
   }
   if (grid_ == nullptr) return false;
-  if (!grid_->Inside(a) || !grid_->Inside(b)) return false;
-  const OccupancyGrid& g = grid_->grid();
-  // Divisions as in the checker, so the rounding is the same.
-  const Vec2 qa = (a - g.origin) / g.resolution, qb = (b - g.origin) / g.resolution;
-  if (!GridPointFree(qa.x(), qa.y()) || !GridPointFree(qb.x(), qb.y())) return false;
-  const double du = qb.x() - qa.x(), dv = qb.y() - qa.y();
-  if (std::abs(du) <= kLineEps && std::abs(dv) <= kLineEps) return true;
-  // The checker's walk over the line crossings, in order: the open piece
-  // between two crossings is tested at its middle, each crossing at itself.
-  // Where a tested point is clearly off every grid line the test is a plain
-  // cell lookup, and a crossing of one line clearly away from the other
-  // lines needs no test (the cells on both sides are the pieces' cells);
-  // everything near a line or vertex goes through the full point rule.
-  constexpr double kNear = 1e-6;
-  auto off_lines = [](double v) {
-    const double f = FloorNonNeg(v);
-    return v - f > kNear && f + 1 - v > kNear;
-  };
-  const double sx = du > 0 ? 1 : -1, sy = dv > 0 ? 1 : -1;
-  const bool moves_x = std::abs(du) > kLineEps, moves_y = std::abs(dv) > kLineEps;
-  auto ceil_nn = [](double v) {
-    const double f = FloorNonNeg(v);
-    return f < v ? f + 1 : f;
-  };
-  const double next_x =
-      moves_x ? (du > 0 ? FloorNonNeg(qa.x() + kLineEps) + 1 : ceil_nn(qa.x() - kLineEps) - 1) : 0;
-  const double next_y =
-      moves_y ? (dv > 0 ? FloorNonNeg(qa.y() + kLineEps) + 1 : ceil_nn(qa.y() - kLineEps) - 1) : 0;
-  double tx = moves_x ? (next_x - qa.x()) / du : INFINITY;
-  double ty = moves_y ? (next_y - qa.y()) / dv : INFINITY;
-  const double dtx = moves_x ? sx / du : 0, dty = moves_y ? sy / dv : 0;
-  const uint8_t* cells = g.blocked.data();
-  const int W = g.width, H = g.height;
-  double t_prev = 0.0;
-  while (true) {
-    const double t_next = std::min({tx, ty, 1.0});
-    if (t_next > t_prev) {
-      const double tm = 0.5 * (t_prev + t_next);
-      const double u = qa.x() + du * tm, v = qa.y() + dv * tm;
-      if (off_lines(u) && off_lines(v)) {
-        const int i = static_cast<int>(u), j = static_cast<int>(v);
-        if (i >= W || j >= H) return false;
-        if (cells[static_cast<size_t>(j) * W + i] != 0) {
-          if (blocker != nullptr) {
-            *blocker = RunBox(i, j);
-            if (found != nullptr) *found = true;
-          }
-          return false;
-        }
-      } else if (!GridPointFree(u, v)) {
-        return false;
+  if (grid_->SegmentFree(a, b)) return true;
+  if (blocker != nullptr) {
+    // A blocked cell whose interior holds a point of the segment: samples
+    // about every half cell (a blocked segment may also be blocked only at a
+    // vertex or along a line; then none is reported).
+    const OccupancyGrid& g = grid_->grid();
+    const double inv = 1.0 / g.resolution;
+    const Vec2 ua = (a - g.origin) * inv, d = (b - a) * inv;
+    const int samples = std::min(4096, 2 * static_cast<int>(std::abs(d.x()) + std::abs(d.y())) + 2);
+    const uint8_t* cells = g.blocked.data();
+    for (int k = 0; k < samples; ++k) {
+      const double t = (k + 0.5) / samples;
+      const double u = ua.x() + d.x() * t, v = ua.y() + d.y() * t;
+      if (!(u > 0 && v > 0 && u < g.width && v < g.height)) continue;
+      const int i = static_cast<int>(u), j = static_cast<int>(v);
+      if (u - i < 1e-6 || i + 1 - u < 1e-6 || v - j < 1e-6 || j + 1 - v < 1e-6) continue;
+      if (cells[static_cast<size_t>(j) * g.width + i] != 0) {
+        *blocker = RunBox(i, j);
+        if (found != nullptr) *found = true;
+        break;
       }
     }
-    if (t_next >= 1.0) break;
-    const bool cross_x = tx <= t_next + 1e-15, cross_y = ty <= t_next + 1e-15;
-    const double u = qa.x() + du * t_next, v = qa.y() + dv * t_next;
-    // One line crossed, the other coordinate clearly off the lines: implied.
-    const bool plain = cross_x != cross_y && (cross_x ? off_lines(v) : off_lines(u));
-    if (!plain && !GridPointFree(u, v)) return false;
-    if (cross_x) tx += dtx;
-    if (cross_y) ty += dty;
-    t_prev = t_next;
   }
-  return true;
+  return false;
 }
 
 bool ObstacleView::SurelyBlocked(const Vec2& a, const Vec2& b, Box* blocker) const {

@@ -71,13 +71,10 @@ class ObstacleView {
   int BlockingBox(const Vec2& a, const Vec2& b) const;
   bool is_rect() const { return rect_ != nullptr; }
 
-  // Grids: the same answer as GridCollisionChecker::SegmentFree (the same
-  // walk over the cell-line crossings with the same tolerance), written for
-  // speed; dp_plus uses it inside its search and confirms the final path with
-  // the checker itself. Rect worlds: the checker's answer.
-  // When the answer is no and an obstacle box that the segment enters is
-  // known (rect worlds: the box; grids: the run of blocked cells it passes
-  // through), it is written to *blocker and *found set.
+  // The checker's answer. When it is no and `blocker` is given, an obstacle
+  // box that the segment enters (rect worlds: the box; grids: a run of
+  // blocked cells it passes through, when one is found) is written to
+  // *blocker and *found set.
   bool SegmentFree(const Vec2& a, const Vec2& b, Box* blocker = nullptr,
                    bool* found = nullptr) const;
   bool is_grid() const { return grid_ != nullptr; }
@@ -95,7 +92,6 @@ class ObstacleView {
   void GridCornersInEllipse(const Vec2& s, const Vec2& g, double bound,
                             std::vector<Corner>* out) const;
 
-  bool GridPointFree(double u, double v) const;
   // The longer of the horizontal and vertical runs of blocked cells through
   // cell (i, j) (capped), shrunk a hair, in world coordinates.
   Box RunBox(int i, int j) const;
