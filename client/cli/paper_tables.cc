@@ -4,12 +4,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <string>
 #include <vector>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/strip.h"
 #include "absl/time/clock.h"
 #include "client/cli/args.h"
 #include "client/cli/cli_util.h"
@@ -67,21 +68,35 @@ struct WorldFile {
   fs::path scen;
 };
 
+// The obstacle count N of a file named rect-N-*.json (N of 1 to 6 digits), or -1.
+// A hand-written match rather than std::regex: <regex> trips GCC 12's
+// -Wmaybe-uninitialized (a false positive, fatal with -Werror) under ASan.
+int WorldObstacles(absl::string_view file) {
+  if (!absl::ConsumePrefix(&file, "rect-") || !absl::ConsumeSuffix(&file, ".json")) return -1;
+  size_t digits = 0;
+  while (digits < file.size() && absl::ascii_isdigit(static_cast<unsigned char>(file[digits]))) {
+    ++digits;
+  }
+  if (digits == 0 || digits > 6 || digits >= file.size() || file[digits] != '-') return -1;
+  if (file.find('\n') != absl::string_view::npos) return -1;  // As the regex's '.' did.
+  int n = 0;
+  for (size_t i = 0; i < digits; ++i) n = n * 10 + (file[i] - '0');
+  return n;
+}
+
 absl::StatusOr<std::vector<WorldFile>> FindWorlds(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
     return absl::NotFoundError(absl::StrCat("'", dir, "' is not a directory"));
   }
-  static const std::regex kPattern(R"(rect-(\d{1,6})-.*\.json)");
   std::vector<WorldFile> out;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string file = e.path().filename().string();
-    std::smatch m;
-    if (!std::regex_match(file, m, kPattern)) continue;
+    const int obstacles = WorldObstacles(e.path().filename().string());
+    if (obstacles < 0) continue;
     fs::path scen = e.path();
     scen.replace_extension(".scen");
     if (!fs::exists(scen)) continue;
-    out.push_back(WorldFile{std::stoi(m[1].str()), e.path(), scen});
+    out.push_back(WorldFile{obstacles, e.path(), scen});
   }
   if (ec) return absl::PermissionDeniedError(absl::StrCat("cannot list '", dir, "'"));
   if (out.empty()) {
