@@ -12,10 +12,36 @@ function(dpnav_add_tests dir)
     target_compile_definitions(${name} PRIVATE
       DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       DPNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    if(TARGET dpnav_tsan_shim)
+      target_link_libraries(${name} PRIVATE dpnav_tsan_shim)
+    endif()
+    # Label "tsan": the concurrency tests scripts/test-sanitizers.sh runs under TSan.
+    set(props TIMEOUT 600)
+    if(name IN_LIST DPNAV_TSAN_TESTS)
+      list(APPEND props LABELS tsan)
+      add_dependencies(dpnav_tsan_tests ${name})
+    endif()
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-      WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES TIMEOUT 600)
+      WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES ${props})
   endforeach()
 endfunction()
+
+# The server's and core's concurrency tests: what CI runs under TSan
+# (`cmake --build --preset tsan --target dpnav_tsan_tests`, `ctest -L tsan`).
+set(DPNAV_TSAN_TESTS prepared_map_concurrency_test server_units_test server_rpc_test
+    server_lifecycle_test)
+add_custom_target(dpnav_tsan_tests)
+
+# TSan builds: make Debian's uninstrumented absl::Mutex & co. visible to TSan
+# (see tests/sanitizers/absl_tsan_shim.cc). An object library, so that its
+# definitions always win over libabsl_synchronization.so's; -rdynamic exports
+# them so the library's own calls reach them too.
+if("thread" IN_LIST DPNAV_SANITIZE)
+  add_library(dpnav_tsan_shim OBJECT sanitizers/absl_tsan_shim.cc)
+  target_compile_options(dpnav_tsan_shim PRIVATE ${DPNAV_WARNINGS})
+  target_link_libraries(dpnav_tsan_shim PUBLIC absl::synchronization ${CMAKE_DL_LIBS})
+  target_link_options(dpnav_tsan_shim INTERFACE -rdynamic)
+endif()
 
 set(DPNAV_TEST_LIBS dpnav_core dpnav_testing)
 add_library(dpnav_testing STATIC testing/test_support.cc testing/brute_force.cc)
