@@ -624,19 +624,37 @@ bool PullTaut(const ObstacleView& view, const CollisionChecker& checker, bool ch
               int max_passes, Polyline* path, TautStats* stats) {
   std::vector<Vec2> pts, chain;
   Polyline next;
+  // Per via point, the neighbours it was last examined with when it stayed:
+  // the same triangle gives the same answer, so a later pass skips it (the
+  // last pass, which only confirms that nothing moves, costs almost nothing).
+  struct Memo {
+    Vec2 a, c;
+    bool kept = false;
+  };
+  std::vector<Memo> memo(path->size()), next_memo;
   for (int pass = 0; pass < max_passes; ++pass) {
     const Polyline& p = *path;
     if (p.size() <= 2) return true;
     ++stats->passes;
     next.clear();
+    next_memo.clear();
     next.push_back(p[0]);
+    next_memo.push_back({});
     bool changed = false;
     for (size_t k = 1; k + 1 < p.size(); ++k) {
-      const Vec2& a = next.back();
+      const Vec2 a = next.back();
       const Vec2& b = p[k];
       const Vec2& c = p[k + 1];
+      auto keep = [&] {
+        next.push_back(b);
+        next_memo.push_back({a, c, true});
+      };
       if (b == a || b == c) {
         changed = true;
+        continue;
+      }
+      if (memo[k].kept && memo[k].a == a && memo[k].c == c) {
+        keep();
         continue;
       }
       pts.clear();
@@ -647,7 +665,7 @@ bool PullTaut(const ObstacleView& view, const CollisionChecker& checker, bool ch
         if (checked) {
           ++stats->collision_checks;
           if (!checker.SegmentFree(a, c)) {
-            next.push_back(b);
+            keep();
             continue;
           }
         }
@@ -657,7 +675,7 @@ bool PullTaut(const ObstacleView& view, const CollisionChecker& checker, bool ch
       chain.clear();
       if (pts.empty() || !HullChain(a, c, area > 0 ? 1.0 : -1.0, &pts, &chain) || chain.empty() ||
           (chain.size() == 1 && chain[0] == b)) {
-        next.push_back(b);
+        keep();
         continue;
       }
       if (checked) {
@@ -670,15 +688,18 @@ bool PullTaut(const ObstacleView& view, const CollisionChecker& checker, bool ch
           prev = q;
         }
         if (!ok) {
-          next.push_back(b);
+          keep();
           continue;
         }
       }
       next.insert(next.end(), chain.begin(), chain.end());
+      next_memo.resize(next.size());
       changed = true;
     }
     next.push_back(p.back());
+    next_memo.push_back({});
     path->swap(next);
+    memo.swap(next_memo);
     if (!changed) return true;
   }
   return false;
