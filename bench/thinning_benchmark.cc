@@ -10,12 +10,16 @@
 //
 // Run: build-*/bench/thinning_benchmark --benchmark_repetitions=5
 //      --benchmark_report_aggregates_only=true
+// With DPNAV_DUMP_RASTERS=DIR every Thin/ raster is also written to
+// DIR/<name>.pgm (255 = free, rows in memory order) for bench/prep_reference.py,
+// which times skimage and OpenCV on the same rasters.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <random>
 #include <string>
@@ -129,6 +133,19 @@ void BM_Prepare(benchmark::State& state, Map map, double resolution) {
   state.counters["bytes"] = static_cast<double>(graph.BytesHeld());
 }
 
+// Writes the raster as a binary PGM (255 = free) when DPNAV_DUMP_RASTERS is set.
+void MaybeDump(const std::string& name, const Map& map, double resolution) {
+  const char* dir = std::getenv("DPNAV_DUMP_RASTERS");
+  if (dir == nullptr || *dir == 0) return;
+  auto raster = RasterizeMap(map, resolution);
+  if (!raster.ok()) return;
+  std::string file = name;
+  std::replace(file.begin(), file.end(), '/', '_');
+  std::ofstream out(fs::path(dir) / (file + ".pgm"), std::ios::binary);
+  out << "P5\n" << raster->width << " " << raster->height << "\n255\n";
+  for (uint8_t v : raster->free) out.put(v ? static_cast<char>(255) : 0);
+}
+
 // Zhang-Suen alone on the map's raster (what skimage's figure measures).
 void BM_Thin(benchmark::State& state, Map map, double resolution) {
   auto raster = RasterizeMap(map, resolution);
@@ -176,8 +193,9 @@ void BM_SkeletonQuery(benchmark::State& state, Map map, std::vector<ScenarioQuer
 }
 
 void RegisterAll() {
-  auto reg = [](const std::string& name, auto fn, auto... args) {
-    benchmark::RegisterBenchmark(name.c_str(), fn, args...)->Unit(benchmark::kMillisecond);
+  auto reg = [](const std::string& name, auto fn, const Map& map, double res) {
+    benchmark::RegisterBenchmark(name.c_str(), fn, map, res)->Unit(benchmark::kMillisecond);
+    if (name.rfind("Thin/", 0) == 0) MaybeDump(name.substr(5), map, res);
   };
   reg("Prepare/open-1024", BM_Prepare, Map(OpenGrid(1024)), 0.0);
   reg("Thin/open-1024", BM_Thin, Map(OpenGrid(1024)), 0.0);
@@ -213,11 +231,18 @@ void RegisterAll() {
           ->Unit(benchmark::kMicrosecond);
     }
   }
-  for (const std::string name : {"den520d", "AR0011SR", "TheFrozenSea"}) {
+  for (const std::string name : {"den520d", "maze-128-128-2", "AR0011SR", "TheFrozenSea"}) {
     auto map = ReadMapFile(shared + "/maps/movingai/" + name + ".map");
     if (!map.ok()) continue;
     reg("Prepare/" + name, BM_Prepare, *map, 0.0);
     reg("Thin/" + name, BM_Thin, *map, 0.0);
+  }
+  for (const std::string name : {"warehouse", "aws_small_warehouse_002/map"}) {
+    auto map = ReadMapFile(shared + "/maps/ros/" + name + ".yaml");
+    if (!map.ok()) continue;
+    const std::string stem = name == "warehouse" ? "ros-warehouse" : "ros-aws-warehouse";
+    reg("Prepare/" + stem, BM_Prepare, *map, 0.0);
+    reg("Thin/" + stem, BM_Thin, *map, 0.0);
   }
 }
 

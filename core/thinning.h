@@ -8,8 +8,10 @@
 // P2*P6*P8 = 0 (B = foreground neighbours, A = 0->1 transitions around the
 // ring). Connectivity: 8-connected foreground, 4-connected background.
 // Additions, all about topology and width:
-// - Marked pixels are deleted one by one, each re-checked to be 8-simple on
-//   the current image (its deletion keeps the topology). This only refuses
+// - Marked pixels are deleted one by one in raster order, each re-checked to
+//   be 8-simple on the current image (its deletion keeps the topology). The
+//   result is exactly that of full-image sub-iterations done this way (the
+//   tests compare against such a reference). This only refuses
 //   the deletions where parallel Zhang-Suen breaks topology (it erases 2 x 2
 //   blocks entirely), so no component ever vanishes, splits or gains a hole.
 // - A final clean-up deletes every remaining 8-simple pixel that is not an end
@@ -19,9 +21,15 @@
 //   corner whose two other pixels are background in the INPUT image are not
 //   adjacent (the exact test on grid maps forbids that passage), so the
 //   skeleton never connects through such a corner.
-// Speed: 256-entry lookup tables, and after the first pass only pixels whose
-// neighbourhood changed in the last two sub-iterations are visited, so the
-// cost stays near the pixel count rather than pixels x iterations.
+// Speed: the image is held as 64-pixel words. The first two sub-iterations
+// evaluate every word bit-parallel (the lookup table's conditions as boolean
+// algebra on shifted row words); later ones only the pixels next to a deletion
+// of the last two sub-iterations, word-parallel where a word has many such
+// candidates and by the 256-entry lookup table where it has few. The
+// raster-order deletion is resolved per word with the row above final and a
+// fixpoint for the west-neighbour chain. The cost stays near the pixel count
+// rather than pixels x iterations, and wide words make narrow free space
+// (mazes) cheap.
 //
 // Pure functions: thread-safe.
 #ifndef DPNAV_CORE_THINNING_H_

@@ -10,6 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "core/map_io.h"
+#include "core/raster.h"
+#include "testing/test_support.h"
+
 namespace dpnav {
 namespace {
 
@@ -207,6 +211,179 @@ Image ReferenceZhangSuen(const Image& in) {
     }
   }
   return img;
+}
+
+// The thinning's definition, pixel by pixel and full-image: every
+// sub-iteration marks by Zhang-Suen on the (pinch-masked) neighbourhood as the
+// image was when it began, then deletes the marked pixels in raster order,
+// each only if still simple; it stops after two sub-iterations in a row that
+// delete nothing. Then the clean-up: a FIFO over all skeleton pixels in
+// raster order deleting simple non-end pixels, re-queueing the 8 neighbours
+// (N, NE, E, SE, S, SW, W, NW) of each deletion. The bit-parallel
+// implementation must give exactly this.
+struct MaskedRing {
+  int b[8];
+  int count;
+};
+MaskedRing RingOf(const Image& img, const Image& orig, bool pinch, int i, int j) {
+  MaskedRing r{};
+  r.count = 0;
+  for (int k = 0; k < 8; ++k) {
+    r.b[k] = img.At(i + kDi[k], j + kDj[k]) && Adjacent(orig, pinch, i, j, kDi[k], kDj[k]);
+    r.count += r.b[k];
+  }
+  return r;
+}
+// One 8-component among the ring pixels (3x3 geometry) and a background
+// 4-neighbour.
+bool SimpleRing(const MaskedRing& r) {
+  if (r.b[0] && r.b[2] && r.b[4] && r.b[6]) return false;
+  int label[8] = {-1, -1, -1, -1, -1, -1, -1, -1};
+  int comps = 0;
+  for (int s = 0; s < 8; ++s) {
+    if (!r.b[s] || label[s] >= 0) continue;
+    std::vector<int> stack{s};
+    label[s] = comps;
+    while (!stack.empty()) {
+      const int a = stack.back();
+      stack.pop_back();
+      for (int c = 0; c < 8; ++c) {
+        if (!r.b[c] || label[c] >= 0) continue;
+        if (std::abs(kDi[a] - kDi[c]) > 1 || std::abs(kDj[a] - kDj[c]) > 1) continue;
+        label[c] = comps;
+        stack.push_back(c);
+      }
+    }
+    ++comps;
+  }
+  return comps == 1;
+}
+bool ZsMarks(const MaskedRing& r, bool first) {
+  int a = 0;
+  for (int k = 0; k < 8; ++k) a += (r.b[k] == 0 && r.b[(k + 1) % 8] == 1) ? 1 : 0;
+  if (r.count < 2 || r.count > 6 || a != 1) return false;
+  const int* p = r.b;
+  if (first) return p[0] * p[2] * p[4] == 0 && p[2] * p[4] * p[6] == 0;
+  return p[0] * p[2] * p[6] == 0 && p[0] * p[4] * p[6] == 0;
+}
+Image DefinitionThin(const Image& in, bool pinch, bool cleanup, int* iterations) {
+  Image img = in;
+  int sub = 0;
+  int del_prev = 0;
+  while (true) {
+    ++sub;
+    const bool first = sub % 2 == 1;
+    std::vector<std::pair<int, int>> marked;
+    int fg = 0;
+    for (int j = 0; j < img.h; ++j) {
+      for (int i = 0; i < img.w; ++i) {
+        if (!img.At(i, j)) continue;
+        ++fg;
+        if (ZsMarks(RingOf(img, in, pinch, i, j), first)) marked.push_back({i, j});
+      }
+    }
+    int del = 0;
+    for (const auto& [i, j] : marked) {
+      if (SimpleRing(RingOf(img, in, pinch, i, j))) {
+        img.Set(i, j, 0);
+        ++del;
+      }
+    }
+    if ((sub == 1 && fg == 0) || (sub >= 2 && del == 0 && del_prev == 0)) break;
+    del_prev = del;
+  }
+  *iterations = (sub + 1) / 2;
+  if (!cleanup) return img;
+  std::vector<int> queued(img.px.size(), 0);
+  std::vector<std::pair<int, int>> work;
+  for (int j = 0; j < img.h; ++j)
+    for (int i = 0; i < img.w; ++i)
+      if (img.At(i, j)) {
+        work.push_back({i, j});
+        queued[j * img.w + i] = 1;
+      }
+  for (size_t head = 0; head < work.size(); ++head) {
+    const auto [i, j] = work[head];
+    queued[j * img.w + i] = 0;
+    if (!img.At(i, j)) continue;
+    const MaskedRing r = RingOf(img, in, pinch, i, j);
+    if (r.count < 2 || !SimpleRing(r)) continue;
+    img.Set(i, j, 0);
+    for (int k = 0; k < 8; ++k) {
+      const int ii = i + kDi[k], jj = j + kDj[k];
+      if (img.At(ii, jj) && !queued[jj * img.w + ii]) {
+        queued[jj * img.w + ii] = 1;
+        work.push_back({ii, jj});
+      }
+    }
+  }
+  return img;
+}
+
+void ExpectMatchesDefinition(const Image& img, bool pinch, const std::string& what) {
+  for (bool cleanup : {false, true}) {
+    int ref_iters = 0;
+    const Image ref = DefinitionThin(img, pinch, cleanup, &ref_iters);
+    Image out = img;
+    ThinningOptions o;
+    o.diagonal_pinch_blocked = pinch;
+    o.cleanup = cleanup;
+    ThinningStats st;
+    ASSERT_TRUE(ThinZhangSuen(&out.px, out.w, out.h, o, &st));
+    EXPECT_EQ(st.iterations, ref_iters) << what;
+    int diff = 0;
+    for (size_t k = 0; k < out.px.size(); ++k) diff += (out.px[k] != 0) != (ref.px[k] != 0);
+    ASSERT_EQ(diff, 0) << what << " pinch " << pinch << " cleanup " << cleanup
+                       << (img.w * img.h <= 20000 ? "\ninput\n" + img.ToString() : "");
+  }
+}
+
+TEST(ThinningTest, BitParallelMatchesDefinitionOnRandomRasters) {
+  // Widths around the 64-pixel words, noise, rooms and thin walls.
+  std::mt19937 rng(11);
+  const int widths[] = {1, 3, 63, 64, 65, 127, 130, 200};
+  int trial = 0;
+  for (int w : widths) {
+    for (double density : {0.3, 0.6, 0.85, 1.0}) {
+      for (int rep = 0; rep < 3; ++rep, ++trial) {
+        const int h = 1 + static_cast<int>(rng() % 90);
+        Image img(w, h);
+        std::bernoulli_distribution coin(density);
+        for (auto& v : img.px) v = coin(rng) ? 1 : 0;
+        std::uniform_int_distribution<int> x(0, w - 1), y(0, h - 1), sz(1, 40);
+        for (int k = 0; k < 4; ++k) {
+          const int i0 = x(rng), j0 = y(rng);
+          img.Fill(i0, j0, std::min(w - 1, i0 + sz(rng)), std::min(h - 1, j0 + sz(rng)),
+                   static_cast<uint8_t>(k % 2 == 0));
+        }
+        ExpectMatchesDefinition(img, trial % 2 == 1, "random trial " + std::to_string(trial));
+      }
+    }
+  }
+}
+
+TEST(ThinningTest, BitParallelMatchesDefinitionOnRealRasters) {
+  DPNAV_REQUIRE_SHARED(shared);
+  struct Case {
+    std::string file;
+    double resolution;
+  };
+  const Case cases[] = {{"/maps/movingai/den520d.map", 0},
+                        {"/maps/movingai/maze-128-128-2.map", 0},
+                        {"/maps/movingai/room-64-64-8.map", 0},
+                        {"/maps/movingai/random-64-64-20.map", 0},
+                        {"/maps/ros/depot.yaml", 0},
+                        {"/worlds/paper/rect-230-s2026.json", 40},
+                        {"/worlds/paper/rect-035-s2026.json", 50}};
+  for (const Case& c : cases) {
+    auto map = ReadMapFile(shared + c.file);
+    ASSERT_TRUE(map.ok()) << c.file << ": " << map.status();
+    auto raster = RasterizeMap(*map, c.resolution);
+    ASSERT_TRUE(raster.ok()) << c.file;
+    Image img(raster->width, raster->height);
+    img.px = raster->free;
+    ExpectMatchesDefinition(img, raster->diagonal_pinch_blocked, c.file);
+  }
 }
 
 TEST(ThinningTest, RemovableTableMatchesBruteForce) {
