@@ -628,7 +628,7 @@ bool PullTaut(const ObstacleView& view, const CollisionChecker& checker, bool ch
   // the same triangle gives the same answer, so a later pass skips it (the
   // last pass, which only confirms that nothing moves, costs almost nothing).
   struct Memo {
-    Vec2 a, c;
+    Vec2 a = Vec2::Zero(), c = Vec2::Zero();  // Eigen leaves them uninitialised otherwise.
     bool kept = false;
   };
   std::vector<Memo> memo(path->size()), next_memo;
