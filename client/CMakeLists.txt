@@ -22,7 +22,8 @@ endif()
 # ADDR register|maps|plan|health`) live in cli_server/ and are added here.
 add_subdirectory(cli)
 if(DPNAV_BUILD_SERVER AND TARGET dpnav)
-  target_sources(dpnav PRIVATE cli_server/server_commands.cc cli_server/connection_flags.cc)
+  target_sources(dpnav PRIVATE cli_server/server_commands.cc cli_server/connection_flags.cc
+                               cli_server/render_remote.cc)
   target_compile_definitions(dpnav PRIVATE DPNAV_CLI_WITH_SERVER=1)
   target_link_libraries(dpnav PRIVATE dpnav_client)
 endif()

@@ -6,6 +6,7 @@
 //   dpnav --server ADDR delete ID
 //   dpnav --server ADDR plan --map ID --from X,Y --to X,Y [--planner P] [--json]
 //   dpnav --server ADDR health [--service NAME]
+//   dpnav --server ADDR render --map-id ID --from X,Y --to X,Y --out F.svg|F.png ...
 //
 // Connection flags (--tls-ca, --tls-cert, --tls-key, --tls-server-name,
 // --token, --deadline-ms) go before or after the command. Results go to
@@ -24,6 +25,7 @@
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli_server/connection_flags.h"
+#include "client/cli_server/render_remote.h"
 #include "dpnav/client.h"
 
 namespace dpnav::cli {
@@ -224,6 +226,7 @@ const std::vector<ServerCommand>& Commands() {
         {"json", "", "one JSON object in the `plan-batch` line format"}},
        RunPlan},
       {"health", "[--service NAME]", 0, {{"service", "NAME", "(default: the server)"}}, RunHealth},
+      {"render", kRemoteRenderArgs, 0, RemoteRenderFlagSpecs(), RunRemoteRender},
   };
   return *kCommands;
 }
@@ -278,7 +281,7 @@ int RunServerCommand(int argc, char** argv) {
     ++k;
   }
   if (k >= argc) {
-    return PrintError(label, "missing command (register, maps, get, delete, plan, health)",
+    return PrintError(label, "missing command (register, maps, get, delete, plan, health, render)",
                       kExitUsage);
   }
   const std::string name = argv[k++];

@@ -32,8 +32,9 @@ constexpr char kServiceName[] = "dpnav.v1.PathPlanner";
 
 // The methods gRPC may retry on UNAVAILABLE: all but DeleteMap (deleting
 // twice would turn a success into NOT_FOUND).
-constexpr const char* kIdempotentMethods[] = {"PlanPath", "PlanPaths",   "ValidatePath", "GetMap",
-                                              "ListMaps", "RegisterMap", "Ping"};
+constexpr const char* kIdempotentMethods[] = {"PlanPath", "PlanPaths", "ValidatePath",
+                                              "GetMap",   "ListMaps",  "RegisterMap",
+                                              "Ping",     "RenderPath"};
 
 absl::Status ToAbsl(const grpc::Status& status) {
   if (status.ok()) return absl::OkStatus();
@@ -464,6 +465,7 @@ DPNAV_CLIENT_ADAPTERS(ListMaps)
 DPNAV_CLIENT_ADAPTERS(GetMap)
 DPNAV_CLIENT_ADAPTERS(DeleteMap)
 DPNAV_CLIENT_ADAPTERS(Ping)
+DPNAV_CLIENT_ADAPTERS(RenderPath)
 #undef DPNAV_CLIENT_ADAPTERS
 
 // Wraps a user callback so the Client counts the call as in flight until
@@ -603,6 +605,19 @@ void Client::PingAsync(v1::PingRequest request, Callback<v1::PingResponse> done,
   impl_->StartAsync<v1::PingRequest, v1::PingResponse>(&PingAsyncFn, std::move(request),
                                                        impl_->DeadlineFor(call), false,
                                                        Counted(impl_, std::move(done)));
+}
+
+absl::StatusOr<v1::RenderPathResponse> Client::RenderPath(const v1::RenderPathRequest& request,
+                                                          const CallOptions& call) {
+  return impl_->CallSync<v1::RenderPathRequest, v1::RenderPathResponse>(
+      &RenderPathSyncFn, request, impl_->DeadlineFor(call), true);
+}
+
+void Client::RenderPathAsync(v1::RenderPathRequest request, Callback<v1::RenderPathResponse> done,
+                             const CallOptions& call) {
+  impl_->StartAsync<v1::RenderPathRequest, v1::RenderPathResponse>(
+      &RenderPathAsyncFn, std::move(request), impl_->DeadlineFor(call), true,
+      Counted(impl_, std::move(done)));
 }
 
 absl::StatusOr<HealthStatus> Client::CheckHealth(const std::string& service,

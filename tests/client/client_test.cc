@@ -458,7 +458,7 @@ TEST(ClientOptionsTest, ServiceConfigRetriesIdempotentCallsOnly) {
     methods.insert(n["method"]);
   }
   EXPECT_EQ(methods, (std::set<std::string>{"PlanPath", "PlanPaths", "ValidatePath", "GetMap",
-                                            "ListMaps", "RegisterMap", "Ping"}));
+                                            "ListMaps", "RegisterMap", "Ping", "RenderPath"}));
   const auto& retry = mc[0]["retryPolicy"];
   EXPECT_EQ(retry["maxAttempts"], 5);
   EXPECT_EQ(retry["retryableStatusCodes"], nlohmann::json::array({"UNAVAILABLE"}));

@@ -58,8 +58,9 @@ struct TlsOptions {
 };
 
 // gRPC's retry policy for the idempotent methods (PlanPath, PlanPaths,
-// ValidatePath, GetMap, ListMaps, Ping, RegisterMap: ids are content hashes, so
-// a repeated registration is harmless). DeleteMap is never retried.
+// ValidatePath, GetMap, ListMaps, Ping, RenderPath, RegisterMap: ids are
+// content hashes, so a repeated registration is harmless). DeleteMap is never
+// retried.
 struct RetryOptions {
   // Attempts in all, including the first; gRPC caps this at 5. 1 disables.
   int max_attempts = 5;
@@ -110,8 +111,8 @@ const char* HealthStatusName(HealthStatus status);
 
 // Counters of one Client (a snapshot).
 struct ClientStats {
-  int64_t calls_started = 0;  // Async calls (blocking ones are not counted).
-  int64_t in_flight = 0;      // Async calls whose callback has not returned.
+  int64_t calls_started = 0;    // Async calls (blocking ones are not counted).
+  int64_t in_flight = 0;        // Async calls whose callback has not returned.
   int64_t reregistrations = 0;  // RegisterMap calls made after a NOT_FOUND.
   int64_t remembered_maps = 0;
 };
@@ -158,6 +159,12 @@ class Client {
   // idempotent calls.
   absl::StatusOr<v1::PingResponse> Ping(const v1::PingRequest& request = {},
                                         const CallOptions& call = {});
+  // A picture (SVG or PNG bytes in `image`) of a registered map and the
+  // paths planned on it (dpnav.v1.RenderPathRequest); retried like the
+  // idempotent calls, and re-registers a remembered map on NOT_FOUND. Large
+  // pictures: mind max_receive_message_bytes.
+  absl::StatusOr<v1::RenderPathResponse> RenderPath(const v1::RenderPathRequest& request,
+                                                    const CallOptions& call = {});
   // grpc.health.v1.Health/Check for `service` ("" = the whole server).
   absl::StatusOr<HealthStatus> CheckHealth(const std::string& service = "",
                                            const CallOptions& call = {});
@@ -179,6 +186,8 @@ class Client {
                       const CallOptions& call = {});
   void PingAsync(v1::PingRequest request, Callback<v1::PingResponse> done,
                  const CallOptions& call = {});
+  void RenderPathAsync(v1::RenderPathRequest request, Callback<v1::RenderPathResponse> done,
+                       const CallOptions& call = {});
 
   // Futures over the async calls (for code that prefers waiting on a handle).
   std::future<absl::StatusOr<v1::PlanPathResponse>> PlanPathFuture(v1::PlanPathRequest request,

@@ -1,0 +1,179 @@
+#include "client/cli_server/render_remote.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
+#include "client/cli/cli_util.h"
+#include "client/cli/commands.h"
+
+namespace dpnav::cli {
+namespace {
+
+constexpr absl::string_view kLabel = "dpnav render";
+
+absl::StatusOr<v1::Point> ParsePoint(absl::string_view flag, absl::string_view text) {
+  std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
+  double x = 0, y = 0;
+  if (parts.size() != 2 || !absl::SimpleAtod(absl::StripAsciiWhitespace(parts[0]), &x) ||
+      !absl::SimpleAtod(absl::StripAsciiWhitespace(parts[1]), &y) || !std::isfinite(x) ||
+      !std::isfinite(y)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--", flag, " wants X,Y (two finite numbers), got '", text, "'"));
+  }
+  v1::Point p;
+  p.set_x(x);
+  p.set_y(y);
+  return p;
+}
+
+absl::Status WriteFile(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return absl::PermissionDeniedError(absl::StrCat("cannot write '", path, "'"));
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) return absl::DataLossError(absl::StrCat("error writing '", path, "'"));
+  return absl::OkStatus();
+}
+
+// A non-negative integer flag no larger than `max` (0 when absent).
+absl::StatusOr<uint32_t> GetCount(const ParsedFlags& flags, absl::string_view name, int64_t max) {
+  auto v = flags.GetInt(name, 0);
+  if (!v.ok()) return v.status();
+  if (*v < 0 || *v > max) {
+    return absl::InvalidArgumentError(absl::StrCat("--", name, " must be in 0..", max));
+  }
+  return static_cast<uint32_t>(*v);
+}
+
+}  // namespace
+
+std::vector<FlagSpec> RemoteRenderFlagSpecs() {
+  return {
+      {"map-id", "ID", "the map id (from `register`); --map ID works too"},
+      {"map", "ID", "same as --map-id"},
+      {"from", "X,Y", "start, in world coordinates"},
+      {"to", "X,Y", "goal"},
+      {"planner", "P[,P]",
+       "planners drawn after the skeleton path: dp_plus, dp, visibility (default dp,dp_plus)"},
+      {"out", "FILE", "the picture: .svg or .png (the server converts; needs its rsvg-convert)"},
+      {"window", "W", "DP window (odd; 0: default)"},
+      {"cell", "C", "DP cell size (0: default)"},
+      {"max-iterations", "N", "DP iteration limit (0: default)"},
+      {"robot-radius", "R", "plan and draw for this robot radius instead of the map's"},
+      {"iterations", "", "draw the paper's DP iterations from the skeleton path"},
+      {"iterations-drawn", "N", "draw at most N of them (default 40, at most 200)"},
+      {"no-skeleton", "", "do not draw the skeleton graph"},
+      {"no-vertices", "", "draw the skeleton's arcs but not its vertices"},
+      {"size", "PX", "longer side of the map area in pixels (default 1000, 16..4096)"},
+      {"y-down", "", "draw y down (MovingAI maps: as the file)"},
+      {"units", "U", "length unit in the legend (mm, m, cells)"},
+      {"title", "TEXT", "the picture's title (default: the map's name)"},
+  };
+}
+
+int RunRemoteRender(Client& client, const ParsedFlags& flags, const std::vector<std::string>&) {
+  v1::RenderPathRequest request;
+  if (flags.Has("map-id") && flags.Has("map")) {
+    return PrintError(kLabel, "give --map-id or --map, not both", kExitUsage);
+  }
+  auto map = flags.GetRequired(flags.Has("map") ? "map" : "map-id");
+  if (!map.ok()) return PrintError(kLabel, map.status().message(), kExitUsage);
+  request.set_map_id(*map);
+  for (const char* name : {"from", "to"}) {
+    auto text = flags.GetRequired(name);
+    if (!text.ok()) return PrintError(kLabel, text.status().message(), kExitUsage);
+    auto p = ParsePoint(name, *text);
+    if (!p.ok()) return PrintError(kLabel, p.status().message(), kExitUsage);
+    *(name[0] == 'f' ? request.mutable_start() : request.mutable_goal()) = *p;
+  }
+  auto out = flags.GetRequired("out");
+  if (!out.ok()) return PrintError(kLabel, out.status().message(), kExitUsage);
+  if (absl::EndsWithIgnoreCase(*out, ".png")) {
+    request.set_format(v1::IMAGE_FORMAT_PNG);
+  } else if (absl::EndsWithIgnoreCase(*out, ".svg")) {
+    request.set_format(v1::IMAGE_FORMAT_SVG);
+  } else {
+    return PrintError(kLabel, absl::StrCat("--out '", *out, "' must end in .svg or .png"),
+                      kExitUsage);
+  }
+  if (auto planners = flags.Get("planner")) {
+    for (absl::string_view name : absl::StrSplit(*planners, ',', absl::SkipEmpty())) {
+      auto p = PlannerFromName(std::string(name));
+      if (!p.ok()) return PrintError(kLabel, p.status().message(), kExitUsage);
+      request.add_planners(*p);
+    }
+    if (request.planners_size() == 0) {
+      return PrintError(kLabel, "--planner: no planner named", kExitUsage);
+    }
+  }
+  auto window = GetCount(flags, "window", 1000001);
+  if (!window.ok()) return PrintError(kLabel, window.status().message(), kExitUsage);
+  request.set_window(*window);
+  auto iterations = GetCount(flags, "max-iterations", 1000000000);
+  if (!iterations.ok()) return PrintError(kLabel, iterations.status().message(), kExitUsage);
+  request.set_max_iterations(*iterations);
+  auto drawn = GetCount(flags, "iterations-drawn", 1000000);
+  if (!drawn.ok()) return PrintError(kLabel, drawn.status().message(), kExitUsage);
+  request.set_iterations_drawn(*drawn);
+  auto size = GetCount(flags, "size", 1000000);
+  if (!size.ok()) return PrintError(kLabel, size.status().message(), kExitUsage);
+  request.set_size_px(*size);
+  auto cell = flags.GetDouble("cell", 0);
+  if (!cell.ok()) return PrintError(kLabel, cell.status().message(), kExitUsage);
+  if (!(*cell >= 0)) return PrintError(kLabel, "--cell must be >= 0", kExitUsage);
+  request.set_cell_size(*cell);
+  if (flags.Has("robot-radius")) {
+    auto radius = flags.GetDouble("robot-radius", 0);
+    if (!radius.ok()) return PrintError(kLabel, radius.status().message(), kExitUsage);
+    if (!(*radius >= 0)) return PrintError(kLabel, "--robot-radius must be >= 0", kExitUsage);
+    request.set_robot_radius(*radius);
+  }
+  request.set_show_iterations(flags.Has("iterations"));
+  if (flags.Has("no-skeleton")) request.set_show_skeleton(false);
+  if (flags.Has("no-vertices")) request.set_show_vertices(false);
+  request.set_y_down(flags.Has("y-down"));
+  request.set_units(flags.Get("units").value_or(""));
+  request.set_title(flags.Get("title").value_or(""));
+
+  auto response = client.RenderPath(request);
+  if (!response.ok()) return PrintError(kLabel, response.status(), kExitError);
+  if (absl::Status s = WriteFile(*out, response->image()); !s.ok()) {
+    return PrintError(kLabel, s, kExitError);
+  }
+  nlohmann::ordered_json info;
+  info["map_id"] = request.map_id();
+  info["out"] = *out;
+  info["content_type"] = response->content_type();
+  info["bytes"] = response->image().size();
+  nlohmann::ordered_json paths = nlohmann::ordered_json::array();
+  for (const v1::RenderedPath& p : response->paths()) {
+    nlohmann::ordered_json j;
+    j["label"] = p.label();
+    j["status"] = OutcomeName(p.outcome());
+    if (p.outcome() == v1::OUTCOME_OK) {
+      j["length"] = p.length();
+      j["points"] = p.points();
+    } else {
+      j["message"] = p.message();
+    }
+    paths.push_back(std::move(j));
+  }
+  info["paths"] = std::move(paths);
+  if (response->iteration_lengths_size() > 0) {
+    info["iteration_lengths"] = std::vector<double>(response->iteration_lengths().begin(),
+                                                    response->iteration_lengths().end());
+  }
+  info["render_us"] = response->render_us();
+  WriteJsonLine(stdout, info);
+  std::fflush(stdout);
+  if (std::ferror(stdout)) return PrintError(kLabel, "error writing stdout", kExitError);
+  return kExitOk;
+}
+
+}  // namespace dpnav::cli
