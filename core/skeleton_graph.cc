@@ -1,6 +1,7 @@
 #include "core/skeleton_graph.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -11,6 +12,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "core/thinning.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace dpnav {
 namespace {
@@ -82,21 +87,35 @@ void SimplifyChain(PointFn pt, uint32_t n, double eps, const CollisionChecker& c
   }
 }
 
-// Calls f(k) for every nonzero byte of v, in order, skipping zero words.
+// Bit b of word w = (v[64 w + b] != 0); 16 bytes at a time where SSE2 is.
+std::vector<uint64_t> PackNonZero(const std::vector<uint8_t>& v) {
+  const size_t n = v.size();
+  std::vector<uint64_t> bits((n + 63) / 64, 0);
+  size_t k = 0;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  for (; k + 64 <= n; k += 64) {
+    uint64_t word = 0;
+    for (int q = 0; q < 4; ++q) {
+      const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(&v[k + 16 * q]));
+      const uint32_t z = static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(x, zero)));
+      word |= static_cast<uint64_t>(~z & 0xFFFFu) << (16 * q);
+    }
+    bits[k >> 6] = word;
+  }
+#endif
+  for (; k < n; ++k) {
+    if (v[k]) bits[k >> 6] |= uint64_t{1} << (k & 63);
+  }
+  return bits;
+}
+
+// Calls f(k) for every nonzero byte of v, in order.
 template <class F>
 void ForEachNonZero(const std::vector<uint8_t>& v, F f) {
-  const size_t n = v.size();
-  size_t k = 0;
-  for (; k + 8 <= n; k += 8) {
-    uint64_t word;
-    std::memcpy(&word, &v[k], 8);
-    if (word == 0) continue;
-    for (size_t b = 0; b < 8; ++b) {
-      if (v[k + b]) f(k + b);
-    }
-  }
-  for (; k < n; ++k) {
-    if (v[k]) f(k);
+  const std::vector<uint64_t> bits = PackNonZero(v);
+  for (size_t w = 0; w < bits.size(); ++w) {
+    for (uint64_t x = bits[w]; x != 0; x &= x - 1) f(64 * w + std::countr_zero(x));
   }
 }
 
@@ -106,7 +125,34 @@ class PixelSkeleton {
   PixelSkeleton(const Raster& r, std::vector<uint8_t> px)
       : r_(r), w_(r.width), h_(r.height), px_(std::move(px)) {}
 
+  // Caches the adjacent-neighbour bits (ring order) of the given pixels;
+  // Neighbours / Degree of them are then table look-ups.
+  void CacheNeighbours(const std::vector<uint32_t>& pixels) {
+    mask_.assign(px_.size(), 0);
+    for (int k = 0; k < 8; ++k) off_[k] = static_cast<int64_t>(kDj[k]) * w_ + kDi[k];
+    uint32_t nb[8];
+    for (uint32_t c : pixels) {
+      const int n = NeighboursSlow(c, nb);
+      uint8_t m = 0;
+      for (int t = 0; t < n; ++t) {
+        for (int k = 0; k < 8; ++k) {
+          if (static_cast<int64_t>(nb[t]) - c == off_[k]) m |= static_cast<uint8_t>(1u << k);
+        }
+      }
+      mask_[c] = m;
+    }
+    cached_ = true;
+  }
+  // Adjacent skeleton pixels of c in ring order (N, NE, E, ..., NW).
   int Neighbours(uint32_t c, uint32_t out[8]) const {
+    if (!cached_) return NeighboursSlow(c, out);
+    int n = 0;
+    for (unsigned m = mask_[c]; m != 0; m &= m - 1) {
+      out[n++] = static_cast<uint32_t>(c + off_[std::countr_zero(m)]);
+    }
+    return n;
+  }
+  int NeighboursSlow(uint32_t c, uint32_t out[8]) const {
     const int i = static_cast<int>(c % static_cast<uint32_t>(w_));
     const int j = static_cast<int>(c / static_cast<uint32_t>(w_));
     int n = 0;
@@ -125,6 +171,7 @@ class PixelSkeleton {
     return n;
   }
   int Degree(uint32_t c) const {
+    if (cached_) return std::popcount(static_cast<unsigned>(mask_[c]));
     uint32_t nb[8];
     return Neighbours(c, nb);
   }
@@ -144,6 +191,9 @@ class PixelSkeleton {
   const Raster& r_;
   int w_, h_;
   std::vector<uint8_t> px_;
+  std::vector<uint8_t> mask_;
+  int64_t off_[8] = {};
+  bool cached_ = false;
 };
 
 struct BuildArc {
@@ -164,6 +214,7 @@ PixelGraph Trace(PixelSkeleton& sk, const std::vector<uint32_t>& skeleton) {
   absl::flat_hash_map<uint32_t, uint32_t> vid;     // Node pixel -> vertex.
   absl::flat_hash_map<uint32_t, uint32_t> toward;  // Node pixel -> next pixel to its vertex's.
   std::vector<uint32_t> nodes;
+  sk.CacheNeighbours(skeleton);
   for (uint32_t c : skeleton) {
     if (sk.Degree(c) != 2) {
       sk[c] |= kNode;
@@ -599,20 +650,8 @@ absl::StatusOr<SkeletonGraph> SkeletonGraph::Build(const Raster& free_raster,
     for (const auto& it : items) sg.entries_[fill[it.first]++] = it.second;
   }
   const size_t words = (r.free.size() + 63) / 64;
-  sg.free_bits_.assign(words, 0);
+  sg.free_bits_ = PackNonZero(r.free);
   sg.skeleton_bits_.assign(words, 0);
-  for (size_t w = 0; w < words; ++w) {
-    const uint8_t* src = r.free.data() + w * 64;
-    uint64_t bits = 0;
-    if (w * 64 + 64 <= r.free.size()) {
-      for (int b = 0; b < 64; ++b) bits |= static_cast<uint64_t>(src[b] != 0) << b;
-    } else {
-      for (size_t b = 0; w * 64 + b < r.free.size(); ++b) {
-        bits |= static_cast<uint64_t>(src[b] != 0) << b;
-      }
-    }
-    sg.free_bits_[w] = bits;
-  }
   for (const IndexEntry& e : sg.entries_) {
     const size_t c = static_cast<size_t>(e.j) * r.width + e.i;
     sg.skeleton_bits_[c >> 6] |= uint64_t{1} << (c & 63);
