@@ -7,6 +7,8 @@
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "core/planner.h"
+#include "google/protobuf/arena.h"
+#include "grpcpp/support/message_allocator.h"
 #include "server/render_handler.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
@@ -66,6 +68,31 @@ class PlannerService::Call final : public grpc::ServerUnaryReactor {
   std::atomic<bool> cancelled_{false};
 };
 
+// A call's request and response on one protobuf Arena whose first block is
+// part of the holder: the sub-messages (points, options, the path's points)
+// cost no allocation of their own, and everything goes in one delete.
+template <typename Request, typename Response>
+class PlannerService::ArenaAllocator final : public grpc::MessageAllocator<Request, Response> {
+ public:
+  grpc::MessageHolder<Request, Response>* AllocateMessages() override { return new Holder; }
+
+ private:
+  class Holder final : public grpc::MessageHolder<Request, Response> {
+   public:
+    Holder() : arena_(block_, sizeof block_) {
+      this->set_request(google::protobuf::Arena::CreateMessage<Request>(&arena_));
+      this->set_response(google::protobuf::Arena::CreateMessage<Response>(&arena_));
+    }
+    void Release() override { delete this; }
+
+   private:
+    // A PlanPath request with its options and a reply of a few dozen points
+    // fit; larger ones make the arena take more blocks.
+    alignas(16) char block_[4096];
+    google::protobuf::Arena arena_;  // After block_: built on it.
+  };
+};
+
 namespace {
 
 void SetPoint(const Vec2& p, v1::Point* out) {
@@ -122,7 +149,18 @@ void ToProtoInfo(const MapSummary& s, v1::MapInfo* info) {
   info->set_cached(s.cached);
 }
 
-PlannerService::PlannerService(Deps deps) : deps_(std::move(deps)), auth_(deps_.auth_token) {}
+PlannerService::PlannerService(Deps deps)
+    : plan_path_messages_(
+          std::make_unique<ArenaAllocator<v1::PlanPathRequest, v1::PlanPathResponse>>()),
+      plan_paths_messages_(
+          std::make_unique<ArenaAllocator<v1::PlanPathsRequest, v1::PlanPathsResponse>>()),
+      deps_(std::move(deps)),
+      auth_(deps_.auth_token) {
+  SetMessageAllocatorFor_PlanPath(plan_path_messages_.get());
+  SetMessageAllocatorFor_PlanPaths(plan_paths_messages_.get());
+}
+
+PlannerService::~PlannerService() = default;
 
 grpc::Status PlannerService::CheckServing() const {
   switch (state_.load()) {
@@ -174,27 +212,78 @@ grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* 
   return call;
 }
 
-void PlannerService::RunPlanPath(Call* call, const v1::PlanPathRequest* request,
-                                 v1::PlanPathResponse* response) {
-  const absl::Time started = absl::Now();
-  const int64_t queue_us = absl::ToInt64Microseconds(started - call->arrival());
-  deps_.metrics->RecordQueueWait(absl::ToDoubleSeconds(started - call->arrival()));
-  const v1::PlanOptions& options = request->options();
-  auto prepared = deps_.registry->Acquire(request->map_id(), RobotRadiusOf(options), call->Stop());
-  if (!prepared.ok()) return call->Reply(ToGrpcStatus(prepared.status()));
-  const PlanRequest plan = ToPlanRequest(options, request->start(), request->goal());
+namespace {
+
+// One query of a plan job on its prepared map: the DP options checked
+// against the map (when `resolve_dp`), Plan(), the metrics, the result.
+// `batch`: a PlanPaths item, whose per-query faults are outcomes in its
+// result; only a stopped call (deadline, cancel) fails the RPC. Otherwise
+// PlanPath's rules: every outcome status_mapping.h maps to an error does.
+grpc::Status PlanQuery(const PreparedMap& prepared, const PlanRequest& plan, bool resolve_dp,
+                       const StopCondition& stop, int64_t queue_us, Metrics* metrics, int batch_k,
+                       v1::PlanPathResponse* response) {
   // W, cell size and iterations against this map (core's messages).
-  if (auto dp = ResolveDpOptions(**prepared, plan.planner, plan.dp); !dp.ok()) {
-    return call->Reply(ToGrpcStatus(dp.status()));
+  if (resolve_dp) {
+    if (auto dp = ResolveDpOptions(prepared, plan.planner, plan.dp); !dp.ok()) {
+      return ToGrpcStatus(dp.status());
+    }
   }
-  const PlanResult result = Plan(**prepared, plan, call->Stop());
-  deps_.metrics->RecordPlan(PlannerKindName(plan.planner), PlanOutcomeName(result.outcome),
-                            result.total_us * 1e-6);
-  if (OutcomeIsRpcError(result.outcome)) {
-    return call->Reply(OutcomeRpcStatus(result.outcome, result.message));
+  const PlanResult result = Plan(prepared, plan, stop);
+  if (metrics != nullptr) {
+    metrics->RecordPlan(PlannerKindName(plan.planner), PlanOutcomeName(result.outcome),
+                        result.total_us * 1e-6);
+  }
+  if (batch_k < 0) {
+    if (OutcomeIsRpcError(result.outcome)) return OutcomeRpcStatus(result.outcome, result.message);
+  } else if (result.outcome == PlanOutcome::kDeadlineExceeded ||
+             result.outcome == PlanOutcome::kCancelled) {
+    return OutcomeRpcStatus(result.outcome,
+                            absl::StrCat("queries[", batch_k, "]: ", result.message));
   }
   FillResult(result, queue_us, response);
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+grpc::Status PlanPathOnMap(const PreparedMap& prepared, const v1::PlanPathRequest& request,
+                           const StopCondition& stop, int64_t queue_us, Metrics* metrics,
+                           v1::PlanPathResponse* response) {
+  return PlanQuery(prepared, ToPlanRequest(request.options(), request.start(), request.goal()),
+                   /*resolve_dp=*/true, stop, queue_us, metrics, /*batch_k=*/-1, response);
+}
+
+void PlannerService::RunPlanJob(Call* call, const PlanJob& job) {
+  const absl::Duration waited = absl::Now() - call->arrival();
+  const int64_t queue_us = absl::ToInt64Microseconds(waited);
+  deps_.metrics->RecordQueueWait(absl::ToDoubleSeconds(waited));
+  const StopCondition stop = call->Stop();
+  auto prepared = deps_.registry->Acquire(job.map_id, RobotRadiusOf(job.options), stop);
+  if (!prepared.ok()) return call->Reply(ToGrpcStatus(prepared.status()));
+  for (int k = 0; k < job.size; ++k) {
+    const PlanRequest plan = job.query(k);
+    if (job.batch) {
+      if (StopReason why = stop.Check(); why != StopReason::kNone) {
+        return call->Reply(
+            StopStatus(why, absl::StrCat("after ", k, " of ", job.size, " queries")));
+      }
+    }
+    // The options are the same for every query: checked once.
+    grpc::Status s = PlanQuery(**prepared, plan, /*resolve_dp=*/k == 0, stop, queue_us,
+                               deps_.metrics, job.batch ? k : -1, job.result(k));
+    if (!s.ok()) return call->Reply(s);
+  }
   call->Reply(grpc::Status::OK);
+}
+
+void PlannerService::RunPlanPath(Call* call, const v1::PlanPathRequest* request,
+                                 v1::PlanPathResponse* response) {
+  RunPlanJob(call, PlanJob{request->map_id(), request->options(), 1, /*batch=*/false,
+                           [request](int) {
+                             return ToPlanRequest(request->options(), request->start(),
+                                                  request->goal());
+                           },
+                           [response](int) { return response; }});
 }
 
 grpc::ServerUnaryReactor* PlannerService::PlanPaths(grpc::CallbackServerContext* ctx,
@@ -215,37 +304,14 @@ grpc::ServerUnaryReactor* PlannerService::PlanPaths(grpc::CallbackServerContext*
 
 void PlannerService::RunPlanPaths(Call* call, const v1::PlanPathsRequest* request,
                                   v1::PlanPathsResponse* response) {
-  const absl::Time started = absl::Now();
-  const int64_t queue_us = absl::ToInt64Microseconds(started - call->arrival());
-  deps_.metrics->RecordQueueWait(absl::ToDoubleSeconds(started - call->arrival()));
-  const v1::PlanOptions& options = request->options();
-  auto prepared = deps_.registry->Acquire(request->map_id(), RobotRadiusOf(options), call->Stop());
-  if (!prepared.ok()) return call->Reply(ToGrpcStatus(prepared.status()));
-  const StopCondition stop = call->Stop();
   response->mutable_results()->Reserve(request->queries_size());
-  for (int k = 0; k < request->queries_size(); ++k) {
-    const v1::PlanQuery& q = request->queries(k);
-    const PlanRequest plan = ToPlanRequest(options, q.start(), q.goal());
-    if (k == 0) {
-      if (auto dp = ResolveDpOptions(**prepared, plan.planner, plan.dp); !dp.ok()) {
-        return call->Reply(ToGrpcStatus(dp.status()));
-      }
-    }
-    if (StopReason why = stop.Check(); why != StopReason::kNone) {
-      return call->Reply(
-          StopStatus(why, absl::StrCat("after ", k, " of ", request->queries_size(), " queries")));
-    }
-    const PlanResult result = Plan(**prepared, plan, stop);
-    deps_.metrics->RecordPlan(PlannerKindName(plan.planner), PlanOutcomeName(result.outcome),
-                              result.total_us * 1e-6);
-    if (result.outcome == PlanOutcome::kDeadlineExceeded ||
-        result.outcome == PlanOutcome::kCancelled) {
-      return call->Reply(
-          OutcomeRpcStatus(result.outcome, absl::StrCat("queries[", k, "]: ", result.message)));
-    }
-    FillResult(result, queue_us, response->add_results());
-  }
-  call->Reply(grpc::Status::OK);
+  RunPlanJob(call, PlanJob{request->map_id(), request->options(), request->queries_size(),
+                           /*batch=*/true,
+                           [request](int k) {
+                             const v1::PlanQuery& q = request->queries(k);
+                             return ToPlanRequest(request->options(), q.start(), q.goal());
+                           },
+                           [response](int) { return response->add_results(); }});
 }
 
 grpc::ServerUnaryReactor* PlannerService::ValidatePath(grpc::CallbackServerContext* ctx,

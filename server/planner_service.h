@@ -17,8 +17,11 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 
+#include "absl/functional/function_ref.h"
+#include "core/plan_types.h"
 #include "dpnav/v1/dpnav.grpc.pb.h"
 #include "server/bearer_auth.h"
 #include "server/map_codec.h"
@@ -51,6 +54,7 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
   };
 
   explicit PlannerService(Deps deps);
+  ~PlannerService() override;
 
   void SetState(State state) { state_.store(state); }
   // Set before the state first becomes kServing (Ping reads it after
@@ -95,6 +99,18 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
   // / RESOURCE_EXHAUSTED itself when the job cannot run.
   void Enqueue(WorkerPool* pool, Call* call, std::function<void()> work);
 
+  // A plan job, PlanPath's (one query) or PlanPaths' (a batch): queue wait
+  // recorded, the map acquired once, each query planned under the call's
+  // stop condition (PlanQuery in the .cc), one Reply().
+  struct PlanJob {
+    const std::string& map_id;
+    const v1::PlanOptions& options;
+    int size;    // Queries.
+    bool batch;  // PlanPaths: per-query faults are outcomes, not RPC errors.
+    absl::FunctionRef<PlanRequest(int k)> query;
+    absl::FunctionRef<v1::PlanPathResponse*(int k)> result;  // Called once per k, in order.
+  };
+  void RunPlanJob(Call* call, const PlanJob& job);
   void RunPlanPath(Call* call, const v1::PlanPathRequest* request, v1::PlanPathResponse* response);
   void RunPlanPaths(Call* call, const v1::PlanPathsRequest* request,
                     v1::PlanPathsResponse* response);
@@ -102,6 +118,12 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
                        v1::ValidatePathResponse* response);
   void RunRegisterMap(Call* call, const v1::RegisterMapRequest* request,
                       v1::RegisterMapResponse* response);
+
+  // Each call's request and response on one protobuf arena (see the .cc).
+  template <typename Request, typename Response>
+  class ArenaAllocator;
+  std::unique_ptr<ArenaAllocator<v1::PlanPathRequest, v1::PlanPathResponse>> plan_path_messages_;
+  std::unique_ptr<ArenaAllocator<v1::PlanPathsRequest, v1::PlanPathsResponse>> plan_paths_messages_;
 
   Deps deps_;
   BearerAuth auth_;
@@ -111,6 +133,14 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
 
 // Conversions used by the service (exposed for tests).
 void ToProtoInfo(const MapSummary& summary, v1::MapInfo* info);
+
+// PlanPath's work once the prepared map is in hand (the request already
+// passed CheckPlanPath): DP options against the map, Plan(), the response.
+// Returns the RPC status; `metrics` may be null. Exposed for the request
+// fuzzer (tests/fuzz), which runs it without a reactor.
+grpc::Status PlanPathOnMap(const PreparedMap& prepared, const v1::PlanPathRequest& request,
+                           const StopCondition& stop, int64_t queue_us, Metrics* metrics,
+                           v1::PlanPathResponse* response);
 
 }  // namespace dpnav::server
 

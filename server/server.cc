@@ -8,6 +8,7 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
@@ -91,6 +92,11 @@ Server::~Server() { Shutdown(); }
 
 absl::Status Server::Listen() {
   if (grpc_server_) return absl::FailedPreconditionError("already listening");
+  // Debian's Abseil is built without NDEBUG, so absl::Mutex (also gRPC's
+  // mutex) keeps a process-wide lock-order graph behind one global lock on
+  // every Lock() and ~Mutex: measured 5% of the server's CPU on empty RPCs.
+  // TSan builds find lock-order problems instead.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   if (absl::Status s = CheckOptions(options_); !s.ok()) return s;
   auto creds = MakeCredentials(options_);
   if (!creds.ok()) return creds.status();
