@@ -4,10 +4,14 @@
 // 2. Global: the skeleton often passes the wrong side of an obstacle, or
 //    misses a gap narrower than its raster. Every shorter path bends only at
 //    convex corners inside the ellipse |s - q| + |q - g| < L (L the taut
-//    length), so a lazy A* over those corners (dp_corridor.h) finds the
-//    shortest one, or proves there is none, when there are few enough.
-// 3. Local: when the ellipse held too many corners, the same search over the
-//    corners near the current path.
+//    length). With the map's prepared visibility graph (maps of up to
+//    PreparedMap::kRefinementCorners corners) an A* over its edges, pruned
+//    to that ellipse (dp_vis.h), finds the shortest such path or proves
+//    that the taut one is the shortest: the result is exact. Without it, a
+//    lazy A* over the ellipse's corners (dp_corridor.h) does the same when
+//    there are few enough corners.
+// 3. Local (no graph, and the ellipse held too many corners): the same
+//    search over the corners near the current path.
 // Each candidate is pulled taut again, tested with the map's checker, and
 // kept only when it is shorter, so the result is never longer than the
 // initial path and always free when it is.
