@@ -11,8 +11,8 @@
 #                 memory,e2e,overload (default: all)
 #
 # Parts: 1 preparation (bench/thinning_benchmark) and the skimage / OpenCV
-# reference thinning (if a bench/*reference* script and the Python packages
-# are there), 2 per-query (bench/planner_benchmark), 3 scaling
+# reference thinning (bench/prep_reference.py, if it and python3-skimage /
+# python3-opencv are there), 2 per-query (bench/planner_benchmark), 3 scaling
 # (bench/scaling_benchmark + bench/plot_scaling.py -> scaling.svg, or
 # scaling-quick.svg with --quick; beside the report),
 # 4 end to end (bench/e2e_sweep.sh, if present), 5 memory
@@ -37,7 +37,7 @@ while [[ $# -gt 0 ]]; do
     --out) OUT="$(realpath -m "$2")"; shift ;;
     --no-build) DO_BUILD=0 ;;
     --only) ONLY="$2"; shift ;;
-    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
     *) echo "run_all.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -119,8 +119,7 @@ fi
 
 E2E_SCRIPT="$ROOT/bench/e2e_sweep.sh"
 OVERLOAD_SCRIPT="$(ls "$ROOT"/bench/overload*.sh 2>/dev/null | head -1)"
-REFERENCE_SCRIPT="$(ls "$ROOT"/bench/prep_reference.py "$ROOT"/bench/*reference*.py \
-  "$ROOT"/bench/*skimage*.py 2>/dev/null | head -1)"
+REFERENCE_SCRIPT="$(ls "$ROOT"/bench/prep_reference.py 2>/dev/null)"
 
 if [[ $DO_BUILD -eq 1 ]]; then
   targets=(thinning_benchmark planner_benchmark scaling_benchmark memory_benchmark)
@@ -167,35 +166,24 @@ bench() {  # bench NAME BINARY FLAGS...: Google Benchmark with JSON output
     --benchmark_out_format=json "$@"
 }
 
-# The reference script times skimage / OpenCV on the very rasters the
-# thinning benchmark thins: it writes them as PGM files when asked.
-RASTERS="$RESULTS/rasters"
-if want preparation; then
-  if want reference && [[ -n "$REFERENCE_SCRIPT" ]]; then
-    mkdir -p "$RASTERS"
-    export DPNAV_DUMP_RASTERS="$RASTERS"
-  fi
-  bench thinning thinning_benchmark "${PREP_FLAGS[@]}"
-  unset DPNAV_DUMP_RASTERS
-fi
+if want preparation; then bench thinning thinning_benchmark "${PREP_FLAGS[@]}"; fi
 
+# bench/prep_reference.py runs the thinning benchmark itself (dumping the very
+# rasters it thins) and times skimage and OpenCV on them: a table of ratios
+# measured in one run.
 if want reference; then
   if [[ -z "$REFERENCE_SCRIPT" ]]; then
-    skip reference "no bench/*reference*.py script (skimage / OpenCV thinning)"
-  elif ! "$PY" -c 'import skimage' 2> /dev/null && ! "$PY" -c 'import cv2' 2> /dev/null; then
-    skip reference "neither python3-skimage nor python3-opencv is installed"
+    skip reference "no bench/prep_reference.py script (skimage / OpenCV thinning)"
+  elif ! "$PY" -c 'import skimage, cv2' 2> /dev/null; then
+    skip reference "python3-skimage or python3-opencv is not installed (for $PY)"
   elif ! have_shared; then
     skip reference "$SHARED is absent"
+  elif [[ ! -x "$BIN/thinning_benchmark" ]]; then
+    skip reference "$BIN/thinning_benchmark is not built"
   else
-    # Its flags, as far as its source mentions them: the raster folder, quick mode.
-    ref_help="$(cat "$REFERENCE_SCRIPT")"
-    ref_args=()
-    if [[ -n "$(ls "$RASTERS" 2>/dev/null)" ]]; then
-      if [[ "$ref_help" == *--rasters* ]]; then ref_args+=(--rasters "$RASTERS")
-      elif [[ "$ref_help" == *--dir* ]]; then ref_args+=(--dir "$RASTERS")
-      else ref_args+=("$RASTERS"); fi
-    fi
-    [[ $QUICK -eq 1 && "$ref_help" == *--quick* ]] && ref_args+=(--quick)
+    ref_args=(--bench "$BIN/thinning_benchmark" --json "$RESULTS/reference.json")
+    # Quick: one repetition, OpenCV (seconds per raster) only up to 1.5M pixels.
+    [[ $QUICK -eq 1 ]] && ref_args+=(--reps 1 --opencv-max-pixels 1.5e6)
     run_md reference "$STEP_LIMIT" "$PY" "$REFERENCE_SCRIPT" "${ref_args[@]}"
   fi
 fi

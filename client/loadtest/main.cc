@@ -12,6 +12,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/synchronization/mutex.h"
 #include "client/cli/args.h"
 #include "client/cli/cli_util.h"
 #include "client/cli_server/connection_flags.h"
@@ -59,6 +60,7 @@ std::vector<FlagSpec> RunSpecs() {
       {"floor", "", "run the load and then the same load of Ping, alternating"},
       {"rounds", "R", "with --floor: alternate R times (default 1)"},
       {"ping-payload", "BYTES", "payload of each Ping (default 0)"},
+      {"ping-via-pool", "", "Ping through the server's planning pool (the hop alone)"},
       {"max-in-flight", "N", "open loop: the most calls in flight (default 10000)"},
       {"no-retry", "", "disable gRPC retries of UNAVAILABLE"},
       {"wait-for-ready", "", "queue calls while no server is reachable"},
@@ -210,6 +212,7 @@ int RunRun(int argc, char** argv) {
   run.requests = *requests;
   run.empty = flags->Has("empty");
   run.ping_payload_bytes = static_cast<int>(*payload);
+  run.ping_via_pool = flags->Has("ping-via-pool");
   run.max_in_flight = *max_in_flight;
   run.progress = !flags->Has("quiet");
 
@@ -320,6 +323,9 @@ int RunRun(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using dpnav::loadtest::kExitUsage;
+  // Debian's Abseil (no NDEBUG) tracks lock order on every absl::Mutex use,
+  // gRPC's included: CPU the load generator would take from the server.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   if (argc < 2) {
     dpnav::loadtest::Usage(stderr);
     return kExitUsage;

@@ -1,6 +1,7 @@
 // The load generator (see runner.h).
 #include "client/loadtest/runner.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,6 +29,14 @@ int64_t Nanos(Clock::duration d) {
 }
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// User + system CPU seconds of this process so far.
+double ProcessCpuSeconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + t.tv_usec * 1e-6; };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
 std::string StatusName(absl::StatusCode code) {
   std::string name = absl::StatusCodeToString(code);
   return name.empty() ? absl::StrCat("CODE_", static_cast<int>(code)) : name;
@@ -53,8 +62,10 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     }
     if (options_.empty) {
       ping_.set_payload(std::string(static_cast<size_t>(options_.ping_payload_bytes), 'x'));
+      ping_.set_via_pool(options_.ping_via_pool);
     }
     const int64_t rereg_before = client_.stats().reregistrations;
+    const double cpu_before = ProcessCpuSeconds();
     t0_ = Clock::now();
     std::thread progress;
     absl::Notification stop_progress;
@@ -68,8 +79,10 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     }
     stop_progress.Notify();
     if (progress.joinable()) progress.join();
+    const double cpu_after = ProcessCpuSeconds();
 
     absl::MutexLock lock(&mu_);
+    report_.client_cpu_s = cpu_after - cpu_before;
     report_.elapsed_s = report_.completed > 0 ? Seconds(last_completion_ - t0_) : 0;
     report_.send_span_s = report_.sent > 1 ? Seconds(last_send_ - first_send_) : 0;
     report_.reregistrations = client_.stats().reregistrations - rereg_before;
@@ -246,7 +259,12 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
       ++report_.completed;
       ++report_.status[StatusName(status.code())];
       if (status.ok()) ++report_.ok;
-      if (path != nullptr) ++report_.outcomes[OutcomeName(path->outcome())];
+      if (path != nullptr) {
+        ++report_.outcomes[OutcomeName(path->outcome())];
+        report_.server_queue_us.Record(
+            static_cast<uint64_t>(std::max<int64_t>(0, path->queue_us())));
+        report_.server_plan_us.Record(static_cast<uint64_t>(std::max<int64_t>(0, path->plan_us())));
+      }
       if (paths != nullptr) {
         for (const auto& item : paths->results()) ++report_.outcomes[OutcomeName(item.outcome())];
       }
@@ -346,6 +364,9 @@ void RunReport::Merge(const RunReport& other) {
 }
 
 absl::StatusOr<RunReport> RunLoad(Client& client, const std::vector<ReplayRequest>& requests,
+  server_queue_us.Merge(other.server_queue_us);
+  server_plan_us.Merge(other.server_plan_us);
+  client_cpu_s += other.client_cpu_s;
                                   const RunOptions& options) {
   if (requests.empty() && !options.empty) {
     return absl::InvalidArgumentError("the replay holds no requests");
@@ -420,6 +441,19 @@ std::string ReportText(const RunReport& r) {
   };
   const Histogram& h = r.latency_ns;
   auto ms = [](uint64_t ns) { return static_cast<double>(ns) / 1e6; };
+  auto server_us = [](const Histogram& s) {
+    return nlohmann::ordered_json{{"p50", s.Quantile(0.5)},
+                                  {"p90", s.Quantile(0.9)},
+                                  {"p99", s.Quantile(0.99)},
+                                  {"mean", Round(s.mean(), 0.1)}};
+  };
+  if (r.server_plan_us.count() > 0) {
+    j["server_queue_us"] = server_us(r.server_queue_us);
+    j["server_plan_us"] = server_us(r.server_plan_us);
+  }
+  j["client_cpu_s"] = Round(r.client_cpu_s, 1e-3);
+  j["client_cpu_us_per_request"] =
+      r.completed > 0 ? Round(r.client_cpu_s * 1e6 / static_cast<double>(r.completed), 0.1) : 0;
   std::string out;
   absl::StrAppendFormat(&out, "requests    %d (ok %d, errors %d) in %.3f s\n", r.sent, r.ok,
                         r.errors(), r.elapsed_s);
@@ -446,3 +480,14 @@ std::string ReportText(const RunReport& r) {
 }
 
 }  // namespace dpnav::loadtest
+  if (r.server_plan_us.count() > 0) {
+    absl::StrAppendFormat(
+        &out, "server      plan us p50 %d  p99 %d  mean %.1f; queue us p50 %d  p99 %d\n",
+        r.server_plan_us.Quantile(0.5), r.server_plan_us.Quantile(0.99), r.server_plan_us.mean(),
+        r.server_queue_us.Quantile(0.5), r.server_queue_us.Quantile(0.99));
+  }
+  if (r.completed > 0) {
+    absl::StrAppendFormat(&out, "client cpu  %.3f s (%.1f us per request, %.0f%% of one core)\n",
+                          r.client_cpu_s, r.client_cpu_s * 1e6 / static_cast<double>(r.completed),
+                          r.elapsed_s > 0 ? r.client_cpu_s * 100 / r.elapsed_s : 0.0);
+  }

@@ -40,6 +40,9 @@ struct RunOptions {
   // Send Ping (the empty RPC) instead of the recorded requests.
   bool empty = false;
   int ping_payload_bytes = 0;
+  // Ping with via_pool: the empty RPC plus one hop through the server's
+  // planning pool (measures the hop alone).
+  bool ping_via_pool = false;
   // Open loop: the sender waits while this many are in flight (the wait is
   // still counted in the latency, measured from the intended time).
   int64_t max_in_flight = 10000;
@@ -65,6 +68,13 @@ struct RunReport {
   double throughput_rps() const { return elapsed_s > 0 ? completed / elapsed_s : 0; }
   double achieved_rps() const {
     return send_span_s > 0 && sent > 1 ? (sent - 1) / send_span_s : throughput_rps();
+  // What the server reported in each OK PlanPath reply (queue_us, plan_us),
+  // in microseconds: separates planning from the RPC's own cost.
+  Histogram server_queue_us;
+  Histogram server_plan_us;
+  // CPU time of this process (all threads: the sender and gRPC's) during the
+  // run: on a shared machine the load generator competes with the server.
+  double client_cpu_s = 0;
   }
   int64_t errors() const { return completed - ok; }
   // Adds another run of the same kind (rounds of an alternating benchmark).
