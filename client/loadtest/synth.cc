@@ -36,9 +36,8 @@ absl::StatusOr<std::vector<v1::RecordedRequest>> Synthesize(const SynthOptions& 
     planner = *p;
   }
   // The map as the server will see it (for sampling) and as it is sent.
-  MapReadOptions read;
-  read.allow_any_image_path = true;  // The user's own file, like RegisterMapFile.
-  auto map = ReadMapFile(options.map_path, read);
+  // (An absolute or escaping YAML image path is refused, as RegisterMapFile does.)
+  auto map = ReadMapFile(options.map_path, MapReadOptions());
   if (!map.ok()) return map.status();
   if (options.robot_radius > 0) {
     auto grown = InflateMap(*map, options.robot_radius);

@@ -83,7 +83,19 @@ absl::StatusOr<v1::Map> ReadEncodedMapFile(const std::string& path_string) {
     return absl::InvalidArgumentError(absl::StrCat(path_string, ": empty 'image' entry"));
   }
   fs::path image_path(image);
-  if (image_path.is_relative()) image_path = path.parent_path() / image_path;
+  // As core's map reader (README "Maps by extension"): the image lives in
+  // the YAML's folder, so a YAML from elsewhere cannot make this client read
+  // (and send to a server) an arbitrary file.
+  if (image_path.is_absolute() || image_path.has_root_name() || image_path.has_root_directory()) {
+    return absl::PermissionDeniedError(absl::StrCat(
+        path_string, ": image path '", image, "' is absolute; it must be relative to the YAML"));
+  }
+  const fs::path normal = image_path.lexically_normal();
+  if (normal.empty() || normal == "." || *normal.begin() == "..") {
+    return absl::PermissionDeniedError(
+        absl::StrCat(path_string, ": image path '", image, "' escapes the YAML's folder"));
+  }
+  image_path = path.parent_path() / image_path;
   auto image_bytes = ReadFile(image_path);
   if (!image_bytes.ok()) {
     return absl::Status(image_bytes.status().code(), absl::StrCat("image of ", path_string, ": ",
