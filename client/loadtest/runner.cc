@@ -251,7 +251,9 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     const Clock::time_point now = Clock::now();
     {
       absl::MutexLock lock(&mu_);
-      report_.latency_ns.Record(static_cast<uint64_t>(std::max<int64_t>(0, Nanos(now - intended))));
+      const uint64_t latency = static_cast<uint64_t>(std::max<int64_t>(0, Nanos(now - intended)));
+      report_.latency_ns.Record(latency);
+      report_.latency_by_status_ns[StatusName(status.code())].Record(latency);
       if (!closed) {
         report_.send_lag_ns.Record(
             static_cast<uint64_t>(std::max<int64_t>(0, Nanos(sent - intended))));
@@ -352,6 +354,7 @@ void RunReport::Merge(const RunReport& other) {
   for (const auto& [k, v] : other.status) status[k] += v;
   for (const auto& [k, v] : other.outcomes) outcomes[k] += v;
   latency_ns.Merge(other.latency_ns);
+  for (const auto& [k, h] : other.latency_by_status_ns) latency_by_status_ns[k].Merge(h);
   send_lag_ns.Merge(other.send_lag_ns);
   // Rounds run one after another: times add up; rates are then averages.
   const double asked_requests =
@@ -361,12 +364,12 @@ void RunReport::Merge(const RunReport& other) {
   intended_span_s += other.intended_span_s;
   asked_rps = intended_span_s > 0 ? asked_requests / intended_span_s : 0;
   reregistrations += other.reregistrations;
-}
-
-absl::StatusOr<RunReport> RunLoad(Client& client, const std::vector<ReplayRequest>& requests,
   server_queue_us.Merge(other.server_queue_us);
   server_plan_us.Merge(other.server_plan_us);
   client_cpu_s += other.client_cpu_s;
+}
+
+absl::StatusOr<RunReport> RunLoad(Client& client, const std::vector<ReplayRequest>& requests,
                                   const RunOptions& options) {
   if (requests.empty() && !options.empty) {
     return absl::InvalidArgumentError("the replay holds no requests");
@@ -422,6 +425,14 @@ nlohmann::ordered_json ReportJson(const RunReport& r) {
                      {"p999", Us(h.Quantile(0.999))},
                      {"max", Us(h.max())},
                      {"mean", Us(static_cast<uint64_t>(h.mean()))}};
+  nlohmann::ordered_json by_status = nlohmann::ordered_json::object();
+  for (const auto& [name, hist] : r.latency_by_status_ns) {
+    by_status[name] = {{"count", hist.count()},
+                       {"p50", Us(hist.Quantile(0.5))},
+                       {"p99", Us(hist.Quantile(0.99))},
+                       {"max", Us(hist.max())}};
+  }
+  j["latency_by_status_us"] = by_status;
   if (r.send_lag_ns.count() > 0) {
     j["send_lag_us"] = {{"p50", Us(r.send_lag_ns.Quantile(0.5))},
                         {"p99", Us(r.send_lag_ns.Quantile(0.99))},
@@ -430,17 +441,6 @@ nlohmann::ordered_json ReportJson(const RunReport& r) {
   j["intended_span_s"] = Round(r.intended_span_s, 1e-4);
   j["send_span_s"] = Round(r.send_span_s, 1e-4);
   j["reregistrations"] = r.reregistrations;
-  return j;
-}
-
-std::string ReportText(const RunReport& r) {
-  auto join = [](const std::map<std::string, int64_t>& counts) {
-    std::vector<std::string> parts;
-    for (const auto& [name, n] : counts) parts.push_back(absl::StrCat(name, " ", n));
-    return parts.empty() ? std::string("-") : absl::StrJoin(parts, ", ");
-  };
-  const Histogram& h = r.latency_ns;
-  auto ms = [](uint64_t ns) { return static_cast<double>(ns) / 1e6; };
   auto server_us = [](const Histogram& s) {
     return nlohmann::ordered_json{{"p50", s.Quantile(0.5)},
                                   {"p90", s.Quantile(0.9)},
@@ -454,6 +454,17 @@ std::string ReportText(const RunReport& r) {
   j["client_cpu_s"] = Round(r.client_cpu_s, 1e-3);
   j["client_cpu_us_per_request"] =
       r.completed > 0 ? Round(r.client_cpu_s * 1e6 / static_cast<double>(r.completed), 0.1) : 0;
+  return j;
+}
+
+std::string ReportText(const RunReport& r) {
+  auto join = [](const std::map<std::string, int64_t>& counts) {
+    std::vector<std::string> parts;
+    for (const auto& [name, n] : counts) parts.push_back(absl::StrCat(name, " ", n));
+    return parts.empty() ? std::string("-") : absl::StrJoin(parts, ", ");
+  };
+  const Histogram& h = r.latency_ns;
+  auto ms = [](uint64_t ns) { return static_cast<double>(ns) / 1e6; };
   std::string out;
   absl::StrAppendFormat(&out, "requests    %d (ok %d, errors %d) in %.3f s\n", r.sent, r.ok,
                         r.errors(), r.elapsed_s);
@@ -466,20 +477,20 @@ std::string ReportText(const RunReport& r) {
                         "  (histogram error < %.1f%%)\n",
                         ms(h.min()), ms(h.Quantile(0.5)), ms(h.Quantile(0.9)), ms(h.Quantile(0.99)),
                         ms(h.Quantile(0.999)), ms(h.max()), Histogram::kRelativeError * 100);
+  // With more than one status, each one's own latencies (rejections are
+  // usually much faster than accepted calls).
+  if (r.latency_by_status_ns.size() > 1) {
+    for (const auto& [name, hist] : r.latency_by_status_ns) {
+      absl::StrAppendFormat(&out, "  %-20s %8d calls  p50 %.3f  p99 %.3f  max %.3f ms\n", name,
+                            hist.count(), ms(hist.Quantile(0.5)), ms(hist.Quantile(0.99)),
+                            ms(hist.max()));
+    }
+  }
   if (r.send_lag_ns.count() > 0) {
     absl::StrAppendFormat(&out, "send lag ms p50 %.3f  p99 %.3f  max %.3f (behind schedule)\n",
                           ms(r.send_lag_ns.Quantile(0.5)), ms(r.send_lag_ns.Quantile(0.99)),
                           ms(r.send_lag_ns.max()));
   }
-  absl::StrAppend(&out, "status      ", join(r.status), "\n");
-  absl::StrAppend(&out, "outcomes    ", join(r.outcomes), "\n");
-  if (r.reregistrations > 0) {
-    absl::StrAppendFormat(&out, "re-registered maps after NOT_FOUND: %d\n", r.reregistrations);
-  }
-  return out;
-}
-
-}  // namespace dpnav::loadtest
   if (r.server_plan_us.count() > 0) {
     absl::StrAppendFormat(
         &out, "server      plan us p50 %d  p99 %d  mean %.1f; queue us p50 %d  p99 %d\n",
@@ -491,3 +502,12 @@ std::string ReportText(const RunReport& r) {
                           r.client_cpu_s, r.client_cpu_s * 1e6 / static_cast<double>(r.completed),
                           r.elapsed_s > 0 ? r.client_cpu_s * 100 / r.elapsed_s : 0.0);
   }
+  absl::StrAppend(&out, "status      ", join(r.status), "\n");
+  absl::StrAppend(&out, "outcomes    ", join(r.outcomes), "\n");
+  if (r.reregistrations > 0) {
+    absl::StrAppendFormat(&out, "re-registered maps after NOT_FOUND: %d\n", r.reregistrations);
+  }
+  return out;
+}
+
+}  // namespace dpnav::loadtest

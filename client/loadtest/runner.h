@@ -58,16 +58,16 @@ struct RunReport {
   std::map<std::string, int64_t> status;    // gRPC status name -> count (OK included).
   std::map<std::string, int64_t> outcomes;  // Planning outcome -> count (OK replies).
   Histogram latency_ns;
+  // The same latencies split by gRPC status name: how fast accepted calls
+  // were answered apart from how fast rejections (RESOURCE_EXHAUSTED, ...)
+  // came back.
+  std::map<std::string, Histogram> latency_by_status_ns;
   Histogram send_lag_ns;        // Actual minus intended send time (open loop).
   double elapsed_s = 0;         // From the start to the last completion.
   double send_span_s = 0;       // First to last actual send.
   double intended_span_s = 0;   // First to last intended send.
   double asked_rps = 0;         // 0: not applicable (closed loop).
   int64_t reregistrations = 0;  // Maps registered again after NOT_FOUND.
-
-  double throughput_rps() const { return elapsed_s > 0 ? completed / elapsed_s : 0; }
-  double achieved_rps() const {
-    return send_span_s > 0 && sent > 1 ? (sent - 1) / send_span_s : throughput_rps();
   // What the server reported in each OK PlanPath reply (queue_us, plan_us),
   // in microseconds: separates planning from the RPC's own cost.
   Histogram server_queue_us;
@@ -75,6 +75,10 @@ struct RunReport {
   // CPU time of this process (all threads: the sender and gRPC's) during the
   // run: on a shared machine the load generator competes with the server.
   double client_cpu_s = 0;
+
+  double throughput_rps() const { return elapsed_s > 0 ? completed / elapsed_s : 0; }
+  double achieved_rps() const {
+    return send_span_s > 0 && sent > 1 ? (sent - 1) / send_span_s : throughput_rps();
   }
   int64_t errors() const { return completed - ok; }
   // Adds another run of the same kind (rounds of an alternating benchmark).
@@ -86,7 +90,8 @@ absl::StatusOr<RunReport> RunLoad(Client& client, const std::vector<ReplayReques
 
 // The report as JSON: requests, ok, errors {name: count}, status, outcomes,
 // throughput_rps, asked_rps, achieved_rps, duration_s, latency_us {min, p50,
-// p90, p99, p999, max, mean}, send_lag_us {p50, p99, max}, reregistrations.
+// p90, p99, p999, max, mean}, latency_by_status_us {name: {count, p50, p99,
+// max}}, send_lag_us {p50, p99, max}, reregistrations.
 nlohmann::ordered_json ReportJson(const RunReport& report);
 // A few lines for people.
 std::string ReportText(const RunReport& report);
