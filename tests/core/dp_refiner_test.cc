@@ -392,6 +392,40 @@ TEST(RefineDpPlusTest, WithTheVisibilityGraphReachesTheOptimum) {
               queries);
 }
 
+// A cancel inside the graph search still leaves a free path no longer than
+// the initial one, and says why it stopped.
+TEST(RefineDpPlusTest, CancelledInTheGraphSearchStillGivesAFreePath) {
+  OccupancyGrid g;
+  g.width = g.height = 80;
+  g.blocked.assign(static_cast<size_t>(g.width) * g.height, 0);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> pos(3, 72), side(1, 6);
+  for (int k = 0; k < 70; ++k) {
+    const int x = pos(rng), y = pos(rng), w = side(rng), h = side(rng);
+    for (int j = y; j < y + h; ++j)
+      for (int i = x; i < x + w; ++i) g.blocked[static_cast<size_t>(j) * g.width + i] = 1;
+  }
+  auto checker = MakeCollisionChecker(g);
+  auto graph = VisibilityGraph::Build(g, *checker);
+  ASSERT_TRUE(graph.ok());
+  // Lattice points on cell corners (coordinates exact in binary, so the
+  // checker's line tolerance and the exact validator agree).
+  const Polyline init = LatticePath(*checker, Vec2(1.5, 1.5), Vec2(78.5, 78.5), 40);
+  ASSERT_FALSE(init.empty());
+  int polls = 0;
+  // The first poll is on entry, the next ones inside the graph search.
+  const StopCondition stop(absl::InfiniteFuture(), [&] { return ++polls >= 2; });
+  Polyline out;
+  const PlanOutcome o = RefineDpPlus(init, *checker, Paper(1, 200), stop, &out, nullptr, &*graph);
+  EXPECT_EQ(o, PlanOutcome::kCancelled);
+  EXPECT_GE(polls, 2);
+  ASSERT_TRUE(testing::IsValidPath(Map(g), init).ok()) << testing::IsValidPath(Map(g), init);
+  EXPECT_TRUE(testing::IsValidPath(Map(g), out).ok()) << testing::IsValidPath(Map(g), out);
+  EXPECT_EQ(out.front(), init.front());
+  EXPECT_EQ(out.back(), init.back());
+  EXPECT_LE(PathLength(out), PathLength(init) + 1e-9);
+}
+
 // Maps with more corners than PreparedMap::kRefinementCorners get no graph
 // for dp_plus (its build would take seconds); dp_plus still plans there.
 TEST(RefineDpPlusTest, LargeMapsPlanWithoutTheGraph) {
