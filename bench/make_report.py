@@ -83,8 +83,10 @@ def skipped_note(results, key):
 def section_preparation(results):
     runs = load(results, "thinning.json")
     out = ["## 1. Map preparation (bench/thinning_benchmark)", ""]
+    out += reference_part(results)
     if runs is None:
         return out + [skipped_note(results, "thinning"), ""]
+    out += ["All preparation benchmarks (bench/thinning_benchmark, separate run):", ""]
     rows = []
     for name, b in runs.items():
         if not name.startswith("Prepare/") or "error_message" in b:
@@ -107,14 +109,15 @@ def section_preparation(results):
     if q:
         out += ["", table(["skeleton query", "CPU us / query", "length / optimum"],
                           [[n.split("/", 1)[1], fmt(us(b)), fmt(b.get("len_ratio"), 4)] for n, b in q])]
-    ref = read(os.path.join(results, "reference.out"))
-    out.append("")
-    if ref is not None:
-        out += ["Reference thinning (skimage / OpenCV) on the same rasters, same run:", ""]
-        out += script_output(ref)
-    else:
-        out.append(skipped_note(results, "reference"))
     return out + [""]
+
+
+def reference_part(results):
+    ref = read(os.path.join(results, "reference.out"))
+    if ref is None:
+        return [skipped_note(results, "reference"), ""]
+    return (["dpnav against the skimage / OpenCV references on the same rasters, in one run "
+             "(bench/prep_reference.py):", ""] + script_output(ref) + [""])
 
 
 def section_queries(results):

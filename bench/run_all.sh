@@ -182,8 +182,12 @@ if want reference; then
     skip reference "$BIN/thinning_benchmark is not built"
   else
     ref_args=(--bench "$BIN/thinning_benchmark" --json "$RESULTS/reference.json")
-    # Quick: one repetition, OpenCV (seconds per raster) only up to 1.5M pixels.
-    [[ $QUICK -eq 1 ]] && ref_args+=(--reps 1 --opencv-max-pixels 1.5e6)
+    # Quick: 2 dpnav repetitions (Google Benchmark gives medians from 2 on), 1 of
+    # skimage, OpenCV (seconds per raster) only up to 1.5M pixels.
+    if [[ $QUICK -eq 1 ]]; then
+      ref_args+=(--reps 2 --opencv-max-pixels 1.5e6)
+      grep -q -- '--ref-reps' "$REFERENCE_SCRIPT" && ref_args+=(--ref-reps 1)
+    fi
     run_md reference "$STEP_LIMIT" "$PY" "$REFERENCE_SCRIPT" "${ref_args[@]}"
   fi
 fi
