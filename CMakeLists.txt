@@ -12,6 +12,14 @@ endif()
 option(DPNAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DPNAV_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(DPNAV_BUILD_SERVER "Build the gRPC server, client and tools" ON)
+option(DPNAV_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; preset fuzz)" OFF)
+if(DPNAV_BUILD_FUZZERS)
+  # Coverage for libFuzzer and ASan + UBSan on all project code the fuzzers
+  # reach; a UBSan finding aborts (it is a crash to the fuzzer).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings are errors for the project's own code only (generated code is exempt).
 set(DPNAV_WARNINGS -Wall -Wextra -Werror)
@@ -59,6 +67,7 @@ if(DPNAV_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  add_subdirectory(tests/fuzz)  # Corpus replay (or the fuzzers themselves).
 endif()
 if(DPNAV_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
