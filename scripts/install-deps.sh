@@ -15,6 +15,8 @@ PACKAGES=(
   # Pictures (SVG to PNG)
   librsvg2-bin
   python3 python3-grpcio python3-grpc-tools python3-yaml
+  # Fuzzers (preset fuzz: libFuzzer, ASan, UBSan)
+  clang-14 libclang-rt-14-dev
   # Deployment checks (no Docker engine needed)
   docker-compose
 )
