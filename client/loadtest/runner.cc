@@ -254,6 +254,8 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
       const uint64_t latency = static_cast<uint64_t>(std::max<int64_t>(0, Nanos(now - intended)));
       report_.latency_ns.Record(latency);
       report_.latency_by_status_ns[StatusName(status.code())].Record(latency);
+      report_.service_by_status_ns[StatusName(status.code())].Record(
+          static_cast<uint64_t>(std::max<int64_t>(0, Nanos(now - sent))));
       if (!closed) {
         report_.send_lag_ns.Record(
             static_cast<uint64_t>(std::max<int64_t>(0, Nanos(sent - intended))));
@@ -355,6 +357,7 @@ void RunReport::Merge(const RunReport& other) {
   for (const auto& [k, v] : other.outcomes) outcomes[k] += v;
   latency_ns.Merge(other.latency_ns);
   for (const auto& [k, h] : other.latency_by_status_ns) latency_by_status_ns[k].Merge(h);
+  for (const auto& [k, h] : other.service_by_status_ns) service_by_status_ns[k].Merge(h);
   send_lag_ns.Merge(other.send_lag_ns);
   // Rounds run one after another: times add up; rates are then averages.
   const double asked_requests =
@@ -425,14 +428,18 @@ nlohmann::ordered_json ReportJson(const RunReport& r) {
                      {"p999", Us(h.Quantile(0.999))},
                      {"max", Us(h.max())},
                      {"mean", Us(static_cast<uint64_t>(h.mean()))}};
-  nlohmann::ordered_json by_status = nlohmann::ordered_json::object();
-  for (const auto& [name, hist] : r.latency_by_status_ns) {
-    by_status[name] = {{"count", hist.count()},
-                       {"p50", Us(hist.Quantile(0.5))},
-                       {"p99", Us(hist.Quantile(0.99))},
-                       {"max", Us(hist.max())}};
-  }
-  j["latency_by_status_us"] = by_status;
+  auto by_status = [](const std::map<std::string, Histogram>& m) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+    for (const auto& [name, hist] : m) {
+      out[name] = {{"count", hist.count()},
+                   {"p50", Us(hist.Quantile(0.5))},
+                   {"p99", Us(hist.Quantile(0.99))},
+                   {"max", Us(hist.max())}};
+    }
+    return out;
+  };
+  j["latency_by_status_us"] = by_status(r.latency_by_status_ns);
+  j["service_by_status_us"] = by_status(r.service_by_status_ns);
   if (r.send_lag_ns.count() > 0) {
     j["send_lag_us"] = {{"p50", Us(r.send_lag_ns.Quantile(0.5))},
                         {"p99", Us(r.send_lag_ns.Quantile(0.99))},
@@ -484,6 +491,12 @@ std::string ReportText(const RunReport& r) {
       absl::StrAppendFormat(&out, "  %-20s %8d calls  p50 %.3f  p99 %.3f  max %.3f ms\n", name,
                             hist.count(), ms(hist.Quantile(0.5)), ms(hist.Quantile(0.99)),
                             ms(hist.max()));
+      const auto service = r.service_by_status_ns.find(name);
+      if (service != r.service_by_status_ns.end()) {
+        const Histogram& sh = service->second;
+        absl::StrAppendFormat(&out, "  %-20s from the actual send: p50 %.3f  p99 %.3f ms\n", "",
+                              ms(sh.Quantile(0.5)), ms(sh.Quantile(0.99)));
+      }
     }
   }
   if (r.send_lag_ns.count() > 0) {

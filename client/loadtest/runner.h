@@ -62,6 +62,10 @@ struct RunReport {
   // were answered apart from how fast rejections (RESOURCE_EXHAUSTED, ...)
   // came back.
   std::map<std::string, Histogram> latency_by_status_ns;
+  // Per status, from the ACTUAL send (not the intended time): how long the
+  // server took to answer, without the sender's lag behind an open-loop
+  // schedule (e.g. how quickly RESOURCE_EXHAUSTED came back).
+  std::map<std::string, Histogram> service_by_status_ns;
   Histogram send_lag_ns;        // Actual minus intended send time (open loop).
   double elapsed_s = 0;         // From the start to the last completion.
   double send_span_s = 0;       // First to last actual send.
@@ -91,7 +95,8 @@ absl::StatusOr<RunReport> RunLoad(Client& client, const std::vector<ReplayReques
 // The report as JSON: requests, ok, errors {name: count}, status, outcomes,
 // throughput_rps, asked_rps, achieved_rps, duration_s, latency_us {min, p50,
 // p90, p99, p999, max, mean}, latency_by_status_us {name: {count, p50, p99,
-// max}}, send_lag_us {p50, p99, max}, reregistrations.
+// max}}, service_by_status_us (the same from the actual send), send_lag_us
+// {p50, p99, max}, reregistrations.
 nlohmann::ordered_json ReportJson(const RunReport& report);
 // A few lines for people.
 std::string ReportText(const RunReport& report);
