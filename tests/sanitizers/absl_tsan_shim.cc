@@ -1,7 +1,7 @@
 // TSan builds only (linked into the test executables by tests/CMakeLists.txt
 // when DPNAV_SANITIZE contains "thread"): makes Debian's uninstrumented
-// absl::Mutex, CondVar, Notification, BlockingCounter and Barrier visible to
-// ThreadSanitizer as happens-before edges.
+// absl::Mutex, CondVar, Notification, BlockingCounter, Barrier and the slow
+// path of absl::call_once visible to ThreadSanitizer as happens-before edges.
 //
 // Why: libabsl_synchronization.so is built without -fsanitize=thread, so TSan
 // sees neither its locks nor its futex waits, and every absl::Mutex-guarded
@@ -24,6 +24,7 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "absl/base/internal/spinlock_wait.h"
 #include "absl/base/macros.h"
 #include "absl/base/options.h"
 #include "absl/synchronization/barrier.h"
@@ -265,5 +266,26 @@ bool Barrier::Block() {
   Acquire(this);
   return last;
 }
+
+// --- SpinLockWait: absl::call_once's slow path. -----------------------------
+// A thread that finds the once-function running waits here (uninstrumented),
+// then returns once the runner stored kOnceDone with release order into `w`
+// (in instrumented header code); acquire on `w` so that the waiter sees what
+// the once-function wrote.
+
+namespace base_internal {
+
+uint32_t SpinLockWait(std::atomic<uint32_t>* w, int n, const SpinLockWaitTransition trans[],
+                      SchedulingMode scheduling_mode) {
+  DPNAV_REAL(
+      uint32_t(*)(std::atomic<uint32_t>*, int, const SpinLockWaitTransition*, SchedulingMode),
+      "_ZN4absl7debian313base_internal12SpinLockWaitEPSt6atomicIjEiPKNS1_"
+      "22SpinLockWaitTransitionENS1_14SchedulingModeE");
+  const uint32_t r = real(w, n, trans, scheduling_mode);
+  Acquire(w);
+  return r;
+}
+
+}  // namespace base_internal
 
 }  // namespace absl
