@@ -1,6 +1,7 @@
 #include "client/cli/cli_util.h"
 
 #include <algorithm>
+#include <fstream>
 
 #include "absl/strings/str_cat.h"
 
@@ -19,6 +20,15 @@ int PrintError(absl::string_view command, const absl::Status& status, int exit_c
   return PrintError(command,
                     absl::StrCat(absl::StatusCodeToString(status.code()), ": ", status.message()),
                     exit_code);
+}
+
+absl::Status WriteFileBytes(const std::string& path, absl::string_view bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return absl::PermissionDeniedError(absl::StrCat("cannot write '", path, "'"));
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) return absl::DataLossError(absl::StrCat("error writing '", path, "'"));
+  return absl::OkStatus();
 }
 
 std::string JsonText(const nlohmann::ordered_json& j) {

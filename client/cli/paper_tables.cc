@@ -15,6 +15,7 @@
 #include "client/cli/args.h"
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
+#include "client/cli/map_loading.h"
 #include "core/map_io.h"
 #include "core/planner.h"
 #include "core/prepared_map.h"
@@ -112,17 +113,12 @@ absl::StatusOr<std::vector<WorldFile>> FindWorlds(const std::string& dir) {
 absl::StatusOr<WorldResult> RunWorld(const WorldFile& wf, const DpOptions& paper_dp, int repeat) {
   WorldResult res;
   res.obstacles = wf.obstacles;
-  auto map = ReadMapFile(wf.json.string());
-  if (!map.ok()) return map.status();
-  res.name = MapName(*map);
   auto queries = ReadScenarioFile(wf.scen.string());
   if (!queries.ok()) return queries.status();
-  auto prepared = PreparedMap::Create(*map, PrepareOptions{});
-  if (!prepared.ok()) {
-    return absl::Status(prepared.status().code(), absl::StrCat("preparing ", wf.json.string(), ": ",
-                                                               prepared.status().message()));
-  }
-  const PreparedMap& pm = **prepared;
+  auto loaded = LoadPreparedMap(wf.json.string());
+  if (!loaded.ok()) return loaded.status();
+  res.name = MapName(loaded->map);
+  const PreparedMap& pm = *loaded->prepared;
   res.prepare_ms = pm.stats().prepare_ms;
   const absl::Time t0 = absl::Now();
   (void)pm.visibility();

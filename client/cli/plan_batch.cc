@@ -12,6 +12,7 @@
 #include "client/cli/args.h"
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
+#include "client/cli/map_loading.h"
 #include "core/map_io.h"
 #include "core/planner.h"
 #include "core/prepared_map.h"
@@ -95,22 +96,14 @@ int RunPlanBatch(int argc, char** argv) {
   read_opts.unknown_is_free = flags->Has("unknown-is-free");
   auto format = MapFormatFromPath(*map_path);
   if (!format.ok()) return PrintError(kName, format.status(), kExitError);
-  auto map = ReadMapFile(*map_path, read_opts);
-  if (!map.ok()) return PrintError(kName, map.status(), kExitError);
   auto queries = ReadScenarioFile(*scen_path);
   if (!queries.ok()) return PrintError(kName, queries.status(), kExitError);
-
   PrepareOptions prep_opts;
   prep_opts.robot_radius = *radius;
-  auto prepared = PreparedMap::Create(*map, prep_opts);
-  if (!prepared.ok()) {
-    return PrintError(kName,
-                      absl::StrCat("preparing '", *map_path,
-                                   "': ", absl::StatusCodeToString(prepared.status().code()), ": ",
-                                   prepared.status().message()),
-                      kExitError);
-  }
-  const PreparedMap& pm = **prepared;
+  auto loaded = LoadPreparedMap(*map_path, read_opts, prep_opts);
+  if (!loaded.ok()) return PrintError(kName, loaded.status(), kExitError);
+  const Map* map = &loaded->map;
+  const PreparedMap& pm = *loaded->prepared;
 
   DpOptions dp;
   dp.window = static_cast<int>(*window);

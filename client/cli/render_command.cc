@@ -16,6 +16,7 @@
 #include "client/cli/args.h"
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
+#include "client/cli/map_loading.h"
 #include "core/internal/render_plan.h"
 #include "core/internal/render_png.h"
 #include "core/internal/render_thinning.h"
@@ -93,15 +94,6 @@ absl::StatusOr<std::vector<PlannerKind>> ParsePlanners(absl::string_view text) {
   }
   if (out.empty()) return absl::InvalidArgumentError("--planner: no planner named");
   return out;
-}
-
-absl::Status WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return absl::PermissionDeniedError(absl::StrCat("cannot write '", path, "'"));
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) return absl::DataLossError(absl::StrCat("error writing '", path, "'"));
-  return absl::OkStatus();
 }
 
 struct Query {
@@ -190,8 +182,6 @@ int RunRender(int argc, char** argv) {
   // Inputs.
   MapReadOptions read_opts;
   read_opts.unknown_is_free = flags->Has("unknown-is-free");
-  auto map = ReadMapFile(*map_path, read_opts);
-  if (!map.ok()) return PrintError(kName, map.status(), kExitError);
   if (flags->Has("scen")) {
     auto queries = ReadScenarioFile(*flags->Get("scen"));
     if (!queries.ok()) return PrintError(kName, queries.status(), kExitError);
@@ -207,15 +197,10 @@ int RunRender(int argc, char** argv) {
   PrepareOptions prep_opts;
   prep_opts.robot_radius = *radius;
   prep_opts.raster_resolution = *raster_res;
-  auto prepared = PreparedMap::Create(*map, prep_opts);
-  if (!prepared.ok()) {
-    return PrintError(kName,
-                      absl::StrCat("preparing '", *map_path,
-                                   "': ", absl::StatusCodeToString(prepared.status().code()), ": ",
-                                   prepared.status().message()),
-                      kExitError);
-  }
-  const PreparedMap& pm = **prepared;
+  auto loaded = LoadPreparedMap(*map_path, read_opts, prep_opts);
+  if (!loaded.ok()) return PrintError(kName, loaded.status(), kExitError);
+  const Map* map = &loaded->map;
+  const PreparedMap& pm = *loaded->prepared;
 
   RenderOptions options;
   options.size_px = static_cast<int>(*size);
@@ -227,7 +212,7 @@ int RunRender(int argc, char** argv) {
                                            : (*format == MapFormat::kRosYaml ? "m" : "cells"));
 
   RenderInput input = RenderInputFor(pm);
-  if (*radius > 0) input.original_map = &*map;
+  if (*radius > 0) input.original_map = map;
   input.title = flags->Get("title").value_or("");
 
   // The thinning image part-way (paper Fig. 3 b, c).
@@ -291,7 +276,7 @@ int RunRender(int argc, char** argv) {
 
   auto svg = RenderSvg(input, options);
   if (!svg.ok()) return PrintError(kName, svg.status(), kExitError);
-  if (absl::Status s = WriteFile(*out_path, *svg); !s.ok()) {
+  if (absl::Status s = WriteFileBytes(*out_path, *svg); !s.ok()) {
     return PrintError(kName, s, kExitError);
   }
   info["svg_bytes"] = svg->size();

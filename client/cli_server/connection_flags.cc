@@ -1,8 +1,12 @@
 #include "client/cli_server/connection_flags.h"
 
+#include <cmath>
 #include <cstdlib>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 
 namespace dpnav::cli {
 
@@ -48,6 +52,21 @@ absl::StatusOr<ClientOptions> ConnectionOptions(const ParsedFlags& flags,
   }
   options.default_deadline = absl::Milliseconds(*deadline);
   return options;
+}
+
+absl::StatusOr<v1::Point> ParsePointFlag(absl::string_view flag, absl::string_view text) {
+  std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
+  double x = 0, y = 0;
+  if (parts.size() != 2 || !absl::SimpleAtod(absl::StripAsciiWhitespace(parts[0]), &x) ||
+      !absl::SimpleAtod(absl::StripAsciiWhitespace(parts[1]), &y) || !std::isfinite(x) ||
+      !std::isfinite(y)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--", flag, " wants X,Y (two finite numbers), got '", text, "'"));
+  }
+  v1::Point p;
+  p.set_x(x);
+  p.set_y(y);
+  return p;
 }
 
 }  // namespace dpnav::cli

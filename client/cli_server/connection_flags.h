@@ -1,5 +1,6 @@
 // The flags shared by every tool that talks to a dpnav server (the dpnav
-// CLI's server commands and dpnav-loadtest): TLS, bearer token, deadline.
+// CLI's server commands and dpnav-loadtest): TLS, bearer token, deadline;
+// and the X,Y point flags of the server commands.
 // Plain functions: thread-compatible.
 #ifndef DPNAV_CLIENT_CLI_SERVER_CONNECTION_FLAGS_H_
 #define DPNAV_CLIENT_CLI_SERVER_CONNECTION_FLAGS_H_
@@ -23,6 +24,10 @@ std::vector<FlagSpec> ConnectionFlagSpecs();
 // unreadable certificate files.
 absl::StatusOr<ClientOptions> ConnectionOptions(const ParsedFlags& flags,
                                                 const std::string& target);
+
+// "X,Y" (two finite numbers, spaces allowed) as a point; INVALID_ARGUMENT
+// naming `--flag` otherwise.
+absl::StatusOr<v1::Point> ParsePointFlag(absl::string_view flag, absl::string_view text);
 
 }  // namespace dpnav::cli
 

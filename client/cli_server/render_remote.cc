@@ -11,35 +11,12 @@
 #include "absl/strings/strip.h"
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
+#include "client/cli_server/connection_flags.h"
 
 namespace dpnav::cli {
 namespace {
 
 constexpr absl::string_view kLabel = "dpnav render";
-
-absl::StatusOr<v1::Point> ParsePoint(absl::string_view flag, absl::string_view text) {
-  std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
-  double x = 0, y = 0;
-  if (parts.size() != 2 || !absl::SimpleAtod(absl::StripAsciiWhitespace(parts[0]), &x) ||
-      !absl::SimpleAtod(absl::StripAsciiWhitespace(parts[1]), &y) || !std::isfinite(x) ||
-      !std::isfinite(y)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--", flag, " wants X,Y (two finite numbers), got '", text, "'"));
-  }
-  v1::Point p;
-  p.set_x(x);
-  p.set_y(y);
-  return p;
-}
-
-absl::Status WriteFile(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return absl::PermissionDeniedError(absl::StrCat("cannot write '", path, "'"));
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) return absl::DataLossError(absl::StrCat("error writing '", path, "'"));
-  return absl::OkStatus();
-}
 
 // A non-negative integer flag no larger than `max` (0 when absent).
 absl::StatusOr<uint32_t> GetCount(const ParsedFlags& flags, absl::string_view name, int64_t max) {
@@ -88,7 +65,7 @@ int RunRemoteRender(Client& client, const ParsedFlags& flags, const std::vector<
   for (const char* name : {"from", "to"}) {
     auto text = flags.GetRequired(name);
     if (!text.ok()) return PrintError(kLabel, text.status().message(), kExitUsage);
-    auto p = ParsePoint(name, *text);
+    auto p = ParsePointFlag(name, *text);
     if (!p.ok()) return PrintError(kLabel, p.status().message(), kExitUsage);
     *(name[0] == 'f' ? request.mutable_start() : request.mutable_goal()) = *p;
   }
@@ -143,7 +120,7 @@ int RunRemoteRender(Client& client, const ParsedFlags& flags, const std::vector<
 
   auto response = client.RenderPath(request);
   if (!response.ok()) return PrintError(kLabel, response.status(), kExitError);
-  if (absl::Status s = WriteFile(*out, response->image()); !s.ok()) {
+  if (absl::Status s = WriteFileBytes(*out, response->image()); !s.ok()) {
     return PrintError(kLabel, s, kExitError);
   }
   nlohmann::ordered_json info;

@@ -106,21 +106,6 @@ int RunDelete(Client& client, const ParsedFlags&, const std::vector<std::string>
   return kExitOk;
 }
 
-absl::StatusOr<v1::Point> ParsePoint(absl::string_view flag, absl::string_view text) {
-  std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
-  double x = 0, y = 0;
-  if (parts.size() != 2 || !absl::SimpleAtod(absl::StripAsciiWhitespace(parts[0]), &x) ||
-      !absl::SimpleAtod(absl::StripAsciiWhitespace(parts[1]), &y) || !std::isfinite(x) ||
-      !std::isfinite(y)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--", flag, " wants X,Y (two finite numbers), got '", text, "'"));
-  }
-  v1::Point p;
-  p.set_x(x);
-  p.set_y(y);
-  return p;
-}
-
 int RunPlan(Client& client, const ParsedFlags& flags, const std::vector<std::string>&) {
   const std::string label = Label("plan");
   v1::PlanPathRequest request;
@@ -130,7 +115,7 @@ int RunPlan(Client& client, const ParsedFlags& flags, const std::vector<std::str
   for (const char* name : {"from", "to"}) {
     auto text = flags.GetRequired(name);
     if (!text.ok()) return PrintError(label, text.status().message(), kExitUsage);
-    auto p = ParsePoint(name, *text);
+    auto p = ParsePointFlag(name, *text);
     if (!p.ok()) return PrintError(label, p.status().message(), kExitUsage);
     *(name[0] == 'f' ? request.mutable_start() : request.mutable_goal()) = *p;
   }
