@@ -3,7 +3,8 @@
 #
 #   bench/run_all.sh [--quick] [--build-dir DIR] [--out FILE] [--no-build] [--only PARTS]
 #
-#   --quick       few repetitions and short minimum times (about 5 minutes)
+#   --quick       few repetitions and short minimum times (7.5 minutes of runs
+#                 measured at load average 15-20 on 2 cores, plus the build)
 #   --build-dir   build directory (default build-bench; RelWithDebInfo, Ninja)
 #   --out         the report (default bench/REPORT.md; the plot goes beside it)
 #   --no-build    use the binaries already in the build directory
