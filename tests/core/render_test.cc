@@ -495,6 +495,29 @@ TEST(SvgToPngTest, ConvertsAtTheSvgsSize) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SvgToPngTest, InMemoryConversionAndStopConditions) {
+  RectWorld world{"w", 100, 50, {Box{Vec2(10, 10), Vec2(20, 40)}}};
+  Map map = world;
+  RenderInput input;
+  input.map = &map;
+  RenderOptions options;
+  options.size_px = 120;
+  absl::StatusOr<std::string> svg = RenderSvg(input, options);
+  ASSERT_TRUE(svg.ok());
+  absl::StatusOr<std::string> png = internal::SvgToPng(*svg);
+  if (absl::IsFailedPrecondition(png.status())) GTEST_SKIP() << png.status();
+  ASSERT_TRUE(png.ok()) << png.status();
+  ASSERT_GT(png->size(), 24u);
+  EXPECT_EQ(png->substr(0, 8), "\x89PNG\r\n\x1a\n");
+  // A stop that has already fired: the converter is not run (or is killed).
+  const StopCondition expired(absl::Now() - absl::Seconds(1), nullptr);
+  EXPECT_EQ(internal::SvgToPng(*svg, expired).status().code(), absl::StatusCode::kDeadlineExceeded);
+  const StopCondition cancelled(absl::InfiniteFuture(), [] { return true; });
+  EXPECT_EQ(internal::SvgToPng(*svg, cancelled).status().code(), absl::StatusCode::kCancelled);
+  // Not SVG: the converter fails, and that is an error, not a crash.
+  EXPECT_EQ(internal::SvgToPng("not an svg").status().code(), absl::StatusCode::kInternal);
+}
+
 size_t Count(const std::vector<uint8_t>& v) { return std::count(v.begin(), v.end(), 1); }
 
 TEST(ThinningAfterTest, StepsShrinkMonotonicallyToTheFullThinning) {
