@@ -41,7 +41,8 @@ RUN cmake -S /src -B /build -G Ninja \
 
 # ---------------------------------------------------------------------------
 # Runtime stage: only the shared libraries the binaries load (apt pulls their
-# own dependencies such as libre2-9 and libc-ares2).
+# own dependencies such as libre2-9 and libc-ares2), plus rsvg-convert, which
+# RenderPath runs for PNG pictures (without it PNG answers FAILED_PRECONDITION).
 FROM debian:bookworm-slim AS runtime
 
 RUN apt-get update \
@@ -55,6 +56,7 @@ RUN apt-get update \
       libyaml-cpp0.7 \
       libcivetweb1 \
       libssl3 \
+      librsvg2-bin \
  && rm -rf /var/lib/apt/lists/*
 
 # A fixed numeric non-root user, so Kubernetes' runAsNonRoot can verify it and

@@ -168,10 +168,10 @@ for line in text.splitlines():
         elif allow and not any(path == a or path.startswith(a + "/") or fnmatch.fnmatch(path, a)
                                for a in allow):
             errs.append(f"{ignore} keeps '{src}' out of the build context")
-# Every folder the top-level build descends into (tests/ and bench/ are off).
+# Every folder the top-level build descends into (tests/... and bench/ are off).
 cm = open("CMakeLists.txt").read()
 for d in re.findall(r"add_subdirectory\(\s*([^\s)]+)", cm):
-    if d not in ("tests", "bench") and d not in copied:
+    if d.split("/")[0] not in ("tests", "bench") and d not in copied:
         errs.append(f"CMakeLists.txt builds '{d}/' but {df} does not copy it")
 for inc in re.findall(r"include\(\s*([^\s)]+\.cmake)", cm):
     top = inc.split("/")[0]
