@@ -130,14 +130,27 @@ class PixelSkeleton {
   void CacheNeighbours(const std::vector<uint32_t>& pixels) {
     mask_.assign(px_.size(), 0);
     for (int k = 0; k < 8; ++k) off_[k] = static_cast<int64_t>(kDj[k]) * w_ + kDi[k];
-    uint32_t nb[8];
+    // `pixels` ascend (raster order), so the row is tracked without division;
+    // any order stays correct, only slower.
+    uint32_t j = 0, row = 0;
     for (uint32_t c : pixels) {
-      const int n = NeighboursSlow(c, nb);
+      if (c < row || c - row >= static_cast<uint32_t>(w_)) {
+        j = c / static_cast<uint32_t>(w_);
+        row = j * static_cast<uint32_t>(w_);
+      }
+      const int i = static_cast<int>(c - row);
       uint8_t m = 0;
-      for (int t = 0; t < n; ++t) {
-        for (int k = 0; k < 8; ++k) {
-          if (static_cast<int64_t>(nb[t]) - c == off_[k]) m |= static_cast<uint8_t>(1u << k);
+      for (int k = 0; k < 8; ++k) {
+        const int ii = i + kDi[k], jj = static_cast<int>(j) + kDj[k];
+        if (ii < 0 || jj < 0 || ii >= w_ || jj >= h_) continue;
+        const uint32_t q = static_cast<uint32_t>(static_cast<int64_t>(c) + off_[k]);
+        if (!(px_[q] & kSk)) continue;
+        if (r_.diagonal_pinch_blocked && kDi[k] != 0 && kDj[k] != 0 &&
+            !r_.free[static_cast<size_t>(c) + kDi[k]] &&
+            !r_.free[static_cast<size_t>(static_cast<int64_t>(c) + kDj[k] * int64_t{w_})]) {
+          continue;
         }
+        m |= static_cast<uint8_t>(1u << k);
       }
       mask_[c] = m;
     }
