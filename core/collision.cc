@@ -70,10 +70,15 @@ RectCollisionChecker::RectCollisionChecker(const RectWorld& world)
   std::vector<std::vector<uint32_t>> buckets(static_cast<size_t>(nx_) * ny_);
   for (uint32_t k = 0; k < obstacles_.size(); ++k) {
     const Box& b = obstacles_[k];
-    int i0 = std::clamp(static_cast<int>(std::floor(b.min.x() / bucket_w_)), 0, nx_ - 1);
-    int i1 = std::clamp(static_cast<int>(std::floor(b.max.x() / bucket_w_)), 0, nx_ - 1);
-    int j0 = std::clamp(static_cast<int>(std::floor(b.min.y() / bucket_h_)), 0, ny_ - 1);
-    int j1 = std::clamp(static_cast<int>(std::floor(b.max.y() / bucket_h_)), 0, ny_ - 1);
+    // Clamped as doubles before the cast: an obstacle grown by a huge robot
+    // radius reaches far outside the world, past int (found by fuzzing).
+    const auto bucket = [](double v, double step, int n) {
+      return static_cast<int>(std::clamp(std::floor(v / step), 0.0, n - 1.0));
+    };
+    int i0 = bucket(b.min.x(), bucket_w_, nx_);
+    int i1 = bucket(b.max.x(), bucket_w_, nx_);
+    int j0 = bucket(b.min.y(), bucket_h_, ny_);
+    int j1 = bucket(b.max.y(), bucket_h_, ny_);
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) buckets[static_cast<size_t>(j) * nx_ + i].push_back(k);
   }

@@ -25,6 +25,7 @@
 #include "core/prepared_map.h"
 #include "core/stop_condition.h"
 #include "dpnav/v1/dpnav.pb.h"
+#include "google/protobuf/stubs/logging.h"
 #include "server/map_codec.h"
 #include "server/map_registry.h"
 #include "server/planner_service.h"
@@ -53,6 +54,8 @@ std::string RegisterOrDie(MapRegistry* registry, const dpnav::v1::Map& map,
 
 World* MakeWorld() {
   spdlog::set_level(spdlog::level::off);
+  // Protobuf logs every string field with invalid UTF-8 it refuses to parse.
+  google::protobuf::SetLogHandler(nullptr);
   auto* w = new World;
   MapRegistry::Options options;
   options.cache_bytes = size_t{16} << 20;  // Evicts radius variants; memory stays bounded.
