@@ -62,6 +62,8 @@ ABSL_FLAG(std::string, record, "",
           "append every PlanPath/PlanPaths request (length-delimited "
           "dpnav.v1.RecordedRequest) to this file");
 ABSL_FLAG(int, max_batch, 1000, "most queries in one PlanPaths call");
+ABSL_FLAG(int, max_concurrent_streams, 256,
+          "most calls one client connection may have open at once (the rest wait in the client)");
 ABSL_FLAG(ByteSize, max_message_bytes, ByteSize{uint64_t{64} << 20},
           "largest request message accepted");
 ABSL_FLAG(int64_t, max_map_cells, int64_t{1} << 24,
@@ -199,6 +201,7 @@ int main(int argc, char** argv) {
   o.metrics_port = metrics_port == 0 ? -1 : metrics_port;
   o.record_path = absl::GetFlag(FLAGS_record);
   o.max_batch = absl::GetFlag(FLAGS_max_batch);
+  o.max_concurrent_streams = std::max(1, absl::GetFlag(FLAGS_max_concurrent_streams));
   o.max_message_bytes =
       static_cast<int>(std::min<uint64_t>(absl::GetFlag(FLAGS_max_message_bytes).bytes, INT32_MAX));
   o.max_map_cells = absl::GetFlag(FLAGS_max_map_cells);

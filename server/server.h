@@ -52,6 +52,10 @@ struct ServerOptions {
   std::string record_path;
   int max_batch = 1000;
   int max_message_bytes = 64 << 20;
+  // HTTP/2 streams one connection may have open at once. gRPC's default is
+  // unbounded, so a client keeping 10^4 calls in flight makes the server hold
+  // ~45 KiB each; with a cap the excess waits in the client's transport.
+  int max_concurrent_streams = 256;
   int64_t max_map_cells = kMaxRasterCells;
   size_t max_path_points = 100000;
   std::string auth_token;
