@@ -16,6 +16,12 @@ size_t PreparedBytes(const PreparedMap& p) {
   return bytes;
 }
 
+// Builds, before the map is cached, the visibility graph dp_plus (the default
+// planner) refines with, so its one-off cost (up to ~0.7 s on a 256x256 city
+// grid) lands on the preparation, not on the first PlanPath's deadline, and
+// the cache accounts for its bytes from the start.
+void WarmForPlanning(const PreparedMap& p) { p.refinement_visibility(); }
+
 // Waits for `done`, giving up when `stop` fires.
 absl::Status Await(const absl::Notification& done, const StopCondition& stop) {
   while (!done.WaitForNotificationWithTimeout(absl::Milliseconds(5))) {
@@ -155,6 +161,7 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> MapRegistry::Acquire(
   }
   auto result =
       PreparedMap::Create(*entry->map, ToPrepareOptions(entry->options, radius), PrepareStop());
+  if (result.ok()) WarmForPlanning(**result);
   {
     absl::MutexLock lock(&mu_);
     Slot& slot = entry->slots[key];
@@ -252,6 +259,7 @@ absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool
     ++preparation_failures_;
     return prepared.status();
   }
+  WarmForPlanning(**prepared);
   StoredMap stored;
   stored.id = map.id;
   stored.options = map.options;

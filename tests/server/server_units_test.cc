@@ -12,6 +12,7 @@
 #include "gtest/gtest.h"
 #include "server/byte_size.h"
 #include "server/map_codec.h"
+#include "server/map_registry.h"
 #include "server/map_store.h"
 #include "server/metrics.h"
 #include "server/status_mapping.h"
@@ -243,6 +244,23 @@ StoredMap Stored(const v1::Map& m) {
   s.stats.skeleton_vertices = 5;
   s.registered_unix_ms = 1234;
   return s;
+}
+
+// dp_plus refines with the map's visibility graph; the registry builds it with
+// the preparation, so the first PlanPath does not pay for it and the cache
+// counts its bytes.
+TEST(MapRegistry, PreparesTheRefinementGraphWithTheMap) {
+  MapRegistry registry(MapRegistry::Options{});
+  const CanonicalMap map = MustDecode(RectWorldMap());
+  auto registration = registry.Register(map);
+  ASSERT_TRUE(registration.ok()) << registration.status();
+  auto prepared = registry.Acquire(map.id, std::nullopt);
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  // Checked before anything here asks for the graph (that would build it).
+  ASSERT_TRUE((*prepared)->visibility_built());
+  EXPECT_GE(registry.Stats().cache_bytes,
+            (*prepared)->stats().bytes_held + (*prepared)->visibility().BytesHeld());
+  EXPECT_NE((*prepared)->refinement_visibility(), nullptr);
 }
 
 TEST(MapStore, WritesReadsListsAndRemoves) {
