@@ -20,9 +20,11 @@
 // initialisation of function-local statics.
 #include <dlfcn.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string_view>
+#include <thread>
 
 #include "absl/base/internal/spinlock_wait.h"
 #include "absl/base/macros.h"
@@ -31,6 +33,7 @@
 #include "absl/synchronization/blocking_counter.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
+#include "absl/time/clock.h"
 #include "absl/time/time.h"
 
 #if !defined(__SANITIZE_THREAD__)
@@ -112,77 +115,66 @@ void Mutex::ReaderUnlock() {
   real(this);
 }
 
-// LockWhen* return holding the lock (also on timeout).
-void Mutex::LockWhen(const Condition& cond) {
-  DPNAV_REAL(void (*)(Mutex*, const Condition&),
-             "_ZN4absl7debian35Mutex8LockWhenERKNS0_9ConditionE");
-  real(this, cond);
-  Acquire(this);
+// Conditions (Await, LockWhen*): absl evaluates a waiter's Condition inside
+// the library, also in other threads while they unlock, at points this shim
+// cannot annotate, so TSan would see those reads unordered. Here the waits
+// are polls built from the annotated Lock/Unlock instead: the Condition is
+// only evaluated by its waiter, holding the lock. Same contract (true on
+// return, lock held; false on timeout, lock held), a little slower.
+
+}  // namespace absl
+
+namespace {
+
+template <typename LockFn, typename UnlockFn>
+bool PollUntil(const absl::Condition& cond, absl::Time deadline, LockFn lock, UnlockFn unlock) {
+  while (!cond.Eval()) {
+    if (absl::Now() >= deadline) return false;
+    unlock();
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+    lock();
+  }
+  return true;
 }
 
-void Mutex::ReaderLockWhen(const Condition& cond) {
-  DPNAV_REAL(void (*)(Mutex*, const Condition&),
-             "_ZN4absl7debian35Mutex14ReaderLockWhenERKNS0_9ConditionE");
-  real(this, cond);
-  Acquire(this);
+}  // namespace
+
+namespace absl {
+
+bool Mutex::AwaitWithDeadline(const Condition& cond, absl::Time deadline) {
+  return PollUntil(
+      cond, deadline, [this] { Lock(); }, [this] { Unlock(); });
 }
 
-bool Mutex::LockWhenWithTimeout(const Condition& cond, absl::Duration timeout) {
-  DPNAV_REAL(bool (*)(Mutex*, const Condition&, absl::Duration),
-             "_ZN4absl7debian35Mutex19LockWhenWithTimeoutERKNS0_9ConditionENS0_8DurationE");
-  const bool r = real(this, cond, timeout);
-  Acquire(this);
-  return r;
+void Mutex::Await(const Condition& cond) { AwaitWithDeadline(cond, absl::InfiniteFuture()); }
+
+bool Mutex::AwaitWithTimeout(const Condition& cond, absl::Duration timeout) {
+  return AwaitWithDeadline(cond, absl::Now() + timeout);
 }
 
 bool Mutex::LockWhenWithDeadline(const Condition& cond, absl::Time deadline) {
-  DPNAV_REAL(bool (*)(Mutex*, const Condition&, absl::Time),
-             "_ZN4absl7debian35Mutex20LockWhenWithDeadlineERKNS0_9ConditionENS0_4TimeE");
-  const bool r = real(this, cond, deadline);
-  Acquire(this);
-  return r;
+  Lock();
+  return AwaitWithDeadline(cond, deadline);
 }
 
-bool Mutex::ReaderLockWhenWithTimeout(const Condition& cond, absl::Duration timeout) {
-  DPNAV_REAL(bool (*)(Mutex*, const Condition&, absl::Duration),
-             "_ZN4absl7debian35Mutex25ReaderLockWhenWithTimeoutERKNS0_9ConditionENS0_8DurationE");
-  const bool r = real(this, cond, timeout);
-  Acquire(this);
-  return r;
+void Mutex::LockWhen(const Condition& cond) { LockWhenWithDeadline(cond, absl::InfiniteFuture()); }
+
+bool Mutex::LockWhenWithTimeout(const Condition& cond, absl::Duration timeout) {
+  return LockWhenWithDeadline(cond, absl::Now() + timeout);
 }
 
 bool Mutex::ReaderLockWhenWithDeadline(const Condition& cond, absl::Time deadline) {
-  DPNAV_REAL(bool (*)(Mutex*, const Condition&, absl::Time),
-             "_ZN4absl7debian35Mutex26ReaderLockWhenWithDeadlineERKNS0_9ConditionENS0_4TimeE");
-  const bool r = real(this, cond, deadline);
-  Acquire(this);
-  return r;
+  ReaderLock();
+  return PollUntil(
+      cond, deadline, [this] { ReaderLock(); }, [this] { ReaderUnlock(); });
 }
 
-// Await* give the lock up while waiting and hold it again on return.
-void Mutex::Await(const Condition& cond) {
-  DPNAV_REAL(void (*)(Mutex*, const Condition&), "_ZN4absl7debian35Mutex5AwaitERKNS0_9ConditionE");
-  Release(this);
-  real(this, cond);
-  Acquire(this);
+void Mutex::ReaderLockWhen(const Condition& cond) {
+  ReaderLockWhenWithDeadline(cond, absl::InfiniteFuture());
 }
 
-bool Mutex::AwaitWithTimeout(const Condition& cond, absl::Duration timeout) {
-  DPNAV_REAL(bool (*)(Mutex*, const Condition&, absl::Duration),
-             "_ZN4absl7debian35Mutex16AwaitWithTimeoutERKNS0_9ConditionENS0_8DurationE");
-  Release(this);
-  const bool r = real(this, cond, timeout);
-  Acquire(this);
-  return r;
-}
-
-bool Mutex::AwaitWithDeadline(const Condition& cond, absl::Time deadline) {
-  DPNAV_REAL(bool (*)(Mutex*, const Condition&, absl::Time),
-             "_ZN4absl7debian35Mutex17AwaitWithDeadlineERKNS0_9ConditionENS0_4TimeE");
-  Release(this);
-  const bool r = real(this, cond, deadline);
-  Acquire(this);
-  return r;
+bool Mutex::ReaderLockWhenWithTimeout(const Condition& cond, absl::Duration timeout) {
+  return ReaderLockWhenWithDeadline(cond, absl::Now() + timeout);
 }
 
 // --- CondVar: the wait gives `mu` up and holds it again on return. --------
