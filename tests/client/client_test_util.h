@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/scenario.h"
 #include "dpnav/client.h"
 #include "gtest/gtest.h"
 
@@ -133,6 +134,14 @@ inline CommandResult RunCommand(const std::vector<std::string>& argv,
   result.out = ReadWholeFile(dir.File("out"));
   result.err = ReadWholeFile(dir.File("err"));
   return result;
+}
+
+// A .scen file's queries as written (world coordinates for .json worlds),
+// through core's scenario parser; a parse error fails the calling test.
+inline std::vector<ScenarioQuery> ReadScenarioQueries(const std::string& path) {
+  auto queries = ReadScenarioFile(path);
+  EXPECT_TRUE(queries.ok()) << queries.status();
+  return queries.ok() ? *std::move(queries) : std::vector<ScenarioQuery>{};
 }
 
 inline ClientOptions TargetOptions(const std::string& target) {

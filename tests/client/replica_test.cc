@@ -9,7 +9,6 @@
 #include <fstream>
 #include <set>
 
-#include "absl/strings/str_split.h"
 #include "absl/synchronization/notification.h"
 #include "dpnav/client.h"
 #include "gtest/gtest.h"
@@ -18,25 +17,10 @@
 namespace dpnav {
 namespace {
 
+using dpnav::testing::ReadScenarioQueries;
 using dpnav::testing::ServerProcess;
 using dpnav::testing::SourcePath;
 using dpnav::testing::TempDir;
-
-struct Query {
-  double sx, sy, gx, gy;
-};
-
-std::vector<Query> ReadScen(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<Query> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f = absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
-    if (f.size() != 9) continue;
-    out.push_back({std::stod(f[4]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7])});
-  }
-  return out;
-}
 
 std::unique_ptr<Client> Connect(const std::string& target) {
   ClientOptions options;
@@ -58,7 +42,7 @@ struct LoadResult {
 
 // `kCalls` idempotent calls (PlanPath twice as often as ValidatePath),
 // `kInFlight` at a time; `event` runs on this thread once a third are done.
-LoadResult RunLoad(Client& client, const std::string& id, const std::vector<Query>& queries,
+LoadResult RunLoad(Client& client, const std::string& id, const std::vector<ScenarioQuery>& queries,
                    const std::function<void()>& event) {
   std::atomic<int> next{0}, done{0}, ok{0}, done_after_event{0};
   std::atomic<bool> happened{false};
@@ -68,11 +52,11 @@ LoadResult RunLoad(Client& client, const std::string& id, const std::vector<Quer
   auto request = [&](int k) {
     v1::PlanPathRequest r;
     r.set_map_id(id);
-    const Query& q = queries[static_cast<size_t>(k) % queries.size()];
-    r.mutable_start()->set_x(q.sx);
-    r.mutable_start()->set_y(q.sy);
-    r.mutable_goal()->set_x(q.gx);
-    r.mutable_goal()->set_y(q.gy);
+    const ScenarioQuery& q = queries[static_cast<size_t>(k) % queries.size()];
+    r.mutable_start()->set_x(q.start.x());
+    r.mutable_start()->set_y(q.start.y());
+    r.mutable_goal()->set_x(q.goal.x());
+    r.mutable_goal()->set_y(q.goal.y());
     return r;
   };
   std::function<void()> issue;
@@ -103,10 +87,10 @@ LoadResult RunLoad(Client& client, const std::string& id, const std::vector<Quer
     }
     v1::ValidatePathRequest v;
     v.set_map_id(id);
-    v.add_path()->set_x(queries[0].sx);
-    v.mutable_path(0)->set_y(queries[0].sy);
-    v.add_path()->set_x(queries[0].sx);
-    v.mutable_path(1)->set_y(queries[0].sy + 1);
+    v.add_path()->set_x(queries[0].start.x());
+    v.mutable_path(0)->set_y(queries[0].start.y());
+    v.add_path()->set_x(queries[0].start.x());
+    v.mutable_path(1)->set_y(queries[0].start.y() + 1);
     client.ValidatePathAsync(
         v, [&](absl::StatusOr<v1::ValidatePathResponse> r) { finish(r.status()); });
   };
@@ -132,7 +116,7 @@ TEST(ReplicaTest, RoundRobinOverThreeReplicasAndAKilledOneCostsNoIdempotentCall)
   }
   const std::string target = absl::StrCat("ipv4:", replicas[0]->address(), ",",
                                           replicas[1]->address(), ",", replicas[2]->address());
-  const auto queries = ReadScen(SourcePath("examples/maps/warehouse.scen"));
+  const auto queries = ReadScenarioQueries(SourcePath("examples/maps/warehouse.scen"));
   ASSERT_GE(queries.size(), 5u);
 
   // Registered through replica 0 only ...
@@ -143,11 +127,11 @@ TEST(ReplicaTest, RoundRobinOverThreeReplicasAndAKilledOneCostsNoIdempotentCall)
   auto request = [&](size_t k) {
     v1::PlanPathRequest r;
     r.set_map_id(id);
-    const Query& q = queries[k % queries.size()];
-    r.mutable_start()->set_x(q.sx);
-    r.mutable_start()->set_y(q.sy);
-    r.mutable_goal()->set_x(q.gx);
-    r.mutable_goal()->set_y(q.gy);
+    const ScenarioQuery& q = queries[k % queries.size()];
+    r.mutable_start()->set_x(q.start.x());
+    r.mutable_start()->set_y(q.start.y());
+    r.mutable_goal()->set_x(q.goal.x());
+    r.mutable_goal()->set_y(q.goal.y());
     return r;
   };
   // ... and planned on by every replica (each loads it from the store).
@@ -202,7 +186,7 @@ TEST(RestartTest, ALoadThroughAServerRestartLosesNoIdempotentCall) {
   options.wait_for_ready = true;
   auto client = Client::Create(options);
   ASSERT_TRUE(client.ok()) << client.status();
-  const auto queries = ReadScen(SourcePath("examples/maps/warehouse.scen"));
+  const auto queries = ReadScenarioQueries(SourcePath("examples/maps/warehouse.scen"));
   auto reg = (*client)->RegisterMapFile(SourcePath("examples/maps/warehouse.json"));
   ASSERT_TRUE(reg.ok()) << reg.status();
   std::unique_ptr<ServerProcess> restarted;

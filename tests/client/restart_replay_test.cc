@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <fstream>
 
-#include "absl/strings/str_split.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
 #include "dpnav/client.h"
@@ -29,6 +28,7 @@ namespace dpnav {
 namespace {
 
 using dpnav::testing::LoadtestBinary;
+using dpnav::testing::ReadScenarioQueries;
 using dpnav::testing::ReadWholeFile;
 using dpnav::testing::RunCommand;
 using dpnav::testing::ServerProcess;
@@ -36,22 +36,6 @@ using dpnav::testing::SourcePath;
 using dpnav::testing::TempDir;
 
 const std::string kWarehouse = SourcePath("examples/maps/warehouse.json");
-
-struct Query {
-  double sx, sy, gx, gy;
-};
-
-std::vector<Query> ReadScen(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<Query> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f = absl::StrSplit(line, absl::ByAnyChar(" \t"), absl::SkipEmpty());
-    if (f.size() != 9) continue;
-    out.push_back({std::stod(f[4]), std::stod(f[5]), std::stod(f[6]), std::stod(f[7])});
-  }
-  return out;
-}
 
 constexpr int kCalls = 3000;
 constexpr int kInFlight = 24;
@@ -68,7 +52,7 @@ TEST(RestartReplayTest, SigtermAndRestartUnderPlanGetValidateLoadLosesNoCall) {
   auto client_or = Client::Create(options);
   ASSERT_TRUE(client_or.ok()) << client_or.status();
   Client& client = **client_or;
-  const auto queries = ReadScen(SourcePath("examples/maps/warehouse.scen"));
+  const auto queries = ReadScenarioQueries(SourcePath("examples/maps/warehouse.scen"));
   ASSERT_GE(queries.size(), 3u);
   auto reg = client.RegisterMapFile(kWarehouse);
   ASSERT_TRUE(reg.ok()) << reg.status();
@@ -102,15 +86,15 @@ TEST(RestartReplayTest, SigtermAndRestartUnderPlanGetValidateLoadLosesNoCall) {
   issue = [&] {
     const int i = next.fetch_add(1);
     if (i >= kCalls) return;
-    const Query& q = queries[static_cast<size_t>(i) % queries.size()];
+    const ScenarioQuery& q = queries[static_cast<size_t>(i) % queries.size()];
     switch (i % 3) {
       case 0: {
         v1::PlanPathRequest r;
         r.set_map_id(id);
-        r.mutable_start()->set_x(q.sx);
-        r.mutable_start()->set_y(q.sy);
-        r.mutable_goal()->set_x(q.gx);
-        r.mutable_goal()->set_y(q.gy);
+        r.mutable_start()->set_x(q.start.x());
+        r.mutable_start()->set_y(q.start.y());
+        r.mutable_goal()->set_x(q.goal.x());
+        r.mutable_goal()->set_y(q.goal.y());
         client.PlanPathAsync(r, [&](absl::StatusOr<v1::PlanPathResponse> p) {
           absl::Status s = p.status();
           if (p.ok() && p->outcome() != v1::OUTCOME_OK) s = absl::InternalError(p->message());
@@ -128,10 +112,10 @@ TEST(RestartReplayTest, SigtermAndRestartUnderPlanGetValidateLoadLosesNoCall) {
       default: {
         v1::ValidatePathRequest v;
         v.set_map_id(id);
-        v.add_path()->set_x(q.sx);
-        v.mutable_path(0)->set_y(q.sy);
-        v.add_path()->set_x(q.sx);
-        v.mutable_path(1)->set_y(q.sy + 1);
+        v.add_path()->set_x(q.start.x());
+        v.mutable_path(0)->set_y(q.start.y());
+        v.add_path()->set_x(q.start.x());
+        v.mutable_path(1)->set_y(q.start.y() + 1);
         client.ValidatePathAsync(
             v, [&](absl::StatusOr<v1::ValidatePathResponse> r) { finish(2, r.status()); });
       }
