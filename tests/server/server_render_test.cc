@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <string>
 
+#include "core/stop_condition.h"
 #include "gtest/gtest.h"
+#include "server/render_handler.h"
 #include "tests/server/server_test_util.h"
 #include "tests/testing/svg_check.h"
 
@@ -225,13 +227,40 @@ TEST_F(ServerRenderPathTest, StartOutsideTheMapIsAnOutcomeAndStillDrawn) {
 }
 
 TEST_F(ServerRenderPathTest, ExpiredDeadlineIsDeadlineExceededAndCounted) {
+  // A deadline already past when the call starts. (A deadline of a few
+  // microseconds is not a test: gRPC rounds deadlines up to milliseconds, and
+  // a small picture on loopback can be answered inside that.)
   v1::RenderPathResponse resp;
-  const grpc::Status s = Render(WallRequest(), &resp, absl::Microseconds(1));
+  const grpc::Status s = Render(WallRequest(), &resp, absl::Seconds(-1));
   EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
   // A served call is counted under its method, like the other RPCs.
   ASSERT_TRUE(Render(WallRequest(), &resp).ok());
   const std::string text = server_->metrics().Render();
   EXPECT_NE(text.find("method=\"RenderPath\""), std::string::npos);
+}
+
+TEST_F(ServerRenderPathTest, TheJobStopsOnTheCallsDeadlineOrCancel) {
+  // The server's side of the deadline and cancel, on the cached map, without
+  // the race between the client's timer and a fast answer.
+  auto prepared = server_->registry().Acquire(wall_id_, std::nullopt);
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  const StopCondition expired(absl::Now() - absl::Seconds(1), nullptr);
+  v1::RenderPathResponse resp;
+  grpc::Status s = RenderPathOnMap(**prepared, WallRequest(), expired, nullptr, &resp);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
+  EXPECT_FALSE(s.error_message().empty());
+  EXPECT_TRUE(resp.image().empty());
+
+  const StopCondition cancelled(absl::InfiniteFuture(), [] { return true; });
+  resp.Clear();
+  s = RenderPathOnMap(**prepared, WallRequest(), cancelled, nullptr, &resp);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::CANCELLED) << s.error_message();
+  EXPECT_TRUE(resp.image().empty());
+
+  resp.Clear();
+  s = RenderPathOnMap(**prepared, WallRequest(), StopCondition(), nullptr, &resp);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_FALSE(resp.image().empty());
 }
 
 }  // namespace
