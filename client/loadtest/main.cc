@@ -62,7 +62,7 @@ std::vector<FlagSpec> RunSpecs() {
       {"ping-payload", "BYTES", "payload of each Ping (default 0)"},
       {"ping-via-pool", "", "Ping through the server's planning pool (the hop alone)"},
       {"max-in-flight", "N", "open loop: the most calls in flight (default 10000)"},
-      {"no-retry", "", "disable gRPC retries of UNAVAILABLE"},
+      {"no-retry", "", "disable gRPC retries (of UNAVAILABLE and a server's CANCELLED)"},
       {"wait-for-ready", "", "queue calls while no server is reachable"},
       {"lb", "POLICY", "round_robin (default) or pick_first"},
       {"quiet", "", "no progress line"},

@@ -26,7 +26,8 @@ from dpnav.v1 import dpnav_pb2
 from dpnav.v1 import dpnav_pb2_grpc
 
 # The same policy as the C++ client: round robin over the target's
-# addresses, and UNAVAILABLE retried with backoff for idempotent calls.
+# addresses, and UNAVAILABLE and a server's CANCELLED (calls caught by a
+# server's shutdown) retried with backoff for idempotent calls.
 SERVICE_CONFIG = json.dumps({
     "loadBalancingConfig": [{"round_robin": {}}],
     "methodConfig": [{
@@ -38,7 +39,7 @@ SERVICE_CONFIG = json.dumps({
             "initialBackoff": "0.05s",
             "maxBackoff": "1s",
             "backoffMultiplier": 2,
-            "retryableStatusCodes": ["UNAVAILABLE"],
+            "retryableStatusCodes": ["UNAVAILABLE", "CANCELLED"],
         },
     }],
 })

@@ -30,11 +30,19 @@ using AsyncStub = Stub::async_interface;
 
 constexpr char kServiceName[] = "dpnav.v1.PathPlanner";
 
-// The methods gRPC may retry on UNAVAILABLE: all but DeleteMap (deleting
+// The methods gRPC may retry (kRetryableCodes): all but DeleteMap (deleting
 // twice would turn a success into NOT_FOUND).
 constexpr const char* kIdempotentMethods[] = {"PlanPath", "PlanPaths", "ValidatePath",
                                               "GetMap",   "ListMaps",  "RegisterMap",
                                               "Ping",     "RenderPath"};
+
+// UNAVAILABLE: no server, or one starting or going away. CANCELLED from the
+// server: a call that reached a server as it shut down but was never handed
+// to a handler is ended with CANCELLED by gRPC core (grpc/grpc#41785), and
+// calls still running past the shutdown grace are cancelled too. gRPC never
+// retries a call the client itself cancelled or whose deadline passed, so
+// this retries only what the server gave up on.
+constexpr char kRetryableCodes[] = R"(["UNAVAILABLE", "CANCELLED"])";
 
 absl::Status ToAbsl(const grpc::Status& status) {
   if (status.ok()) return absl::OkStatus();
@@ -131,10 +139,10 @@ std::string ServiceConfigJson(const ClientOptions& options) {
   if (options.retry.max_attempts > 1) {
     method_config = absl::StrFormat(
         R"({"name": [%s], "retryPolicy": {"maxAttempts": %d, "initialBackoff": "%s", )"
-        R"("maxBackoff": "%s", "backoffMultiplier": %g, "retryableStatusCodes": ["UNAVAILABLE"]}})",
+        R"("maxBackoff": "%s", "backoffMultiplier": %g, "retryableStatusCodes": %s}})",
         absl::StrJoin(names, ", "), std::min(options.retry.max_attempts, 5),
         JsonDuration(options.retry.initial_backoff), JsonDuration(options.retry.max_backoff),
-        options.retry.backoff_multiplier);
+        options.retry.backoff_multiplier, kRetryableCodes);
   }
   return absl::StrFormat(R"({"loadBalancingConfig": [{"%s": {}}], "methodConfig": [%s]})",
                          options.lb_policy, method_config);

@@ -15,8 +15,13 @@
 #include <set>
 #include <sstream>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/synchronization/notification.h"
+#include "dpnav/v1/dpnav.grpc.pb.h"
+#include "grpcpp/security/server_credentials.h"
+#include "grpcpp/server.h"
+#include "grpcpp/server_builder.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/server.h"
@@ -461,10 +466,66 @@ TEST(ClientOptionsTest, ServiceConfigRetriesIdempotentCallsOnly) {
                                             "ListMaps", "RegisterMap", "Ping", "RenderPath"}));
   const auto& retry = mc[0]["retryPolicy"];
   EXPECT_EQ(retry["maxAttempts"], 5);
-  EXPECT_EQ(retry["retryableStatusCodes"], nlohmann::json::array({"UNAVAILABLE"}));
+  EXPECT_EQ(retry["retryableStatusCodes"], nlohmann::json::array({"UNAVAILABLE", "CANCELLED"}));
   EXPECT_EQ(retry["initialBackoff"], "0.050s");
   o.retry.max_attempts = 1;
   EXPECT_TRUE(nlohmann::json::parse(ServiceConfigJson(o))["methodConfig"].empty());
+}
+
+// A stand-in server (not dpnav's: it cannot be made to do this on demand)
+// whose Ping answers CANCELLED to its first `cancels` calls, as gRPC core does
+// for a call that reaches a server as it shuts down (grpc/grpc#41785).
+class CancellingPingService final : public v1::PathPlanner::CallbackService {
+ public:
+  explicit CancellingPingService(int cancels) : cancels_(cancels) {}
+  grpc::ServerUnaryReactor* Ping(grpc::CallbackServerContext* ctx, const v1::PingRequest* request,
+                                 v1::PingResponse* response) override {
+    grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+    if (calls_.fetch_add(1) < cancels_) {
+      reactor->Finish(grpc::Status(grpc::StatusCode::CANCELLED, "CANCELLED"));
+    } else {
+      response->set_payload(request->payload());
+      reactor->Finish(grpc::Status::OK);
+    }
+    return reactor;
+  }
+  int calls() const { return calls_.load(); }
+
+ private:
+  const int cancels_;
+  std::atomic<int> calls_{0};
+};
+
+TEST(ClientRetryTest, ACancelledSentByTheServerIsRetried) {
+  for (const int max_attempts : {5, 1}) {
+    CancellingPingService service(/*cancels=*/2);
+    int port = 0;
+    grpc::ServerBuilder builder;
+    builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+    builder.RegisterService(&service);
+    std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+    ASSERT_NE(server, nullptr);
+    ASSERT_GT(port, 0);
+    ClientOptions o;
+    o.target = absl::StrCat("127.0.0.1:", port);
+    o.retry.max_attempts = max_attempts;
+    o.retry.initial_backoff = absl::Milliseconds(1);
+    auto client = Client::Create(o);
+    ASSERT_TRUE(client.ok()) << client.status();
+    v1::PingRequest ping;
+    ping.set_payload("x");
+    auto pong = (*client)->Ping(ping, CallOptions{absl::Seconds(10)});
+    if (max_attempts > 1) {
+      ASSERT_TRUE(pong.ok()) << pong.status();
+      EXPECT_EQ(pong->payload(), "x");
+      EXPECT_EQ(service.calls(), 3);
+    } else {
+      // Without retries the server's CANCELLED reaches the caller as it is.
+      EXPECT_EQ(pong.status().code(), absl::StatusCode::kCancelled) << pong.status();
+      EXPECT_EQ(service.calls(), 1);
+    }
+    server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  }
 }
 
 TEST(ClientAuthTest, BearerTokenIsSentOnEveryCall) {

@@ -2,10 +2,11 @@
 //
 // One Client owns one or more gRPC channels to a target and the stubs on them,
 // and wraps every RPC with a deadline (always), the bearer token, retries of
-// idempotent calls on UNAVAILABLE (gRPC's own retry policy, set in the
-// channel's service config) and a one-time re-registration when a server
-// answers NOT_FOUND for a map this client registered (a server restarted
-// without a store, or a replica that never saw the map).
+// idempotent calls on UNAVAILABLE and on a CANCELLED the server sent (gRPC's
+// own retry policy, set in the channel's service config) and a one-time
+// re-registration when a server answers NOT_FOUND for a map this client
+// registered (a server restarted without a store, or a replica that never
+// saw the map).
 //
 //   dpnav::ClientOptions options;
 //   options.target = "127.0.0.1:50051";
