@@ -3,7 +3,8 @@
 # against one dpnav-server: for each world and planner, the maximum
 # throughput (closed loop), then open-loop runs at 25%, 50%, 80% and 100% of it,
 # beside the empty RPC (Ping, closed loop, same concurrency) measured on the
-# same server in the same run, right after the world's closed-loop run. Also
+# same server in the same run, right after the world's closed-loop run, and
+# open loop at each planner's 80% rate (the latency floor at that rate). Also
 # one Ping with via_pool (the empty RPC plus the planning pool's hop).
 # Prints a markdown table: throughput, p50, p99, errors, and the CPU the
 # server and the load generator each spent per request (on a shared machine
@@ -12,7 +13,11 @@
 #   bench/e2e_sweep.sh [--build DIR] [--duration S] [--concurrency C]
 #                      [--planners "dp_plus skeleton"] [--pin] [--workers N]
 #                      [--server-flags "--queue 256 ..."]
+#                      [--worlds "rect-230 den520d"]
 #
+# --worlds: paper worlds by name (rect-005 ... rect-230, the 5- to
+# 230-obstacle worlds of ../shared/worlds/paper) and MovingAI maps by name
+# (den520d, ... of ../shared/maps/movingai); default rect-230 and den520d.
 # --pin: server on CPU 0, load generator on CPU 1 (taskset), instead of both
 # on every core. Skips (exit 0) when ../shared (the maps) is absent.
 set -euo pipefail
@@ -26,6 +31,7 @@ PLANNERS="dp_plus skeleton"
 PIN=0
 WORKERS=0
 SERVER_FLAGS=""
+WORLDS="rect-230 den520d"
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build) BUILD="$(cd "$2" && pwd)"; shift 2 ;;
@@ -35,17 +41,27 @@ while [[ $# -gt 0 ]]; do
     --pin) PIN=1; shift ;;
     --workers) WORKERS="$2"; shift 2 ;;
     --server-flags) SERVER_FLAGS="$2"; shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    --worlds) WORLDS="$2"; shift 2 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "e2e_sweep.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
 done
 
-RECT="$SHARED/worlds/paper/rect-230-s2026.json"
-DEN="$SHARED/maps/movingai/den520d.map"
-if [[ ! -f "$RECT" || ! -f "$DEN" ]]; then
+# world_file NAME: the map file of a world name.
+world_file() {
+  case "$1" in
+    rect-*) echo "$SHARED/worlds/paper/$1-s2026.json" ;;
+    *) echo "$SHARED/maps/movingai/$1.map" ;;
+  esac
+}
+if [[ ! -d "$SHARED/worlds/paper" || ! -d "$SHARED/maps/movingai" ]]; then
   echo "e2e_sweep.sh: skipping: $SHARED (paper worlds and MovingAI maps) is absent"
   exit 0
 fi
+for world in $WORLDS; do
+  [[ -f "$(world_file "$world")" ]] || { echo "e2e_sweep.sh: no map for world $world: $(world_file "$world")" >&2; exit 2; }
+done
+FIRST_WORLD="${WORLDS%% *}"
 SERVER="$BUILD/server/dpnav-server"
 LOADTEST="$BUILD/client/loadtest/dpnav-loadtest"
 for b in "$SERVER" "$LOADTEST"; do
@@ -91,8 +107,8 @@ run() {
 max_rps() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["throughput_rps"])' "$1"; }
 
 : > "$WORK/runs.tsv"
-for world in rect-230 den520d; do
-  map="$RECT"; [[ $world == den520d ]] && map="$DEN"
+for world in $WORLDS; do
+  map="$(world_file "$world")"
   for planner in $PLANNERS; do
     replay="$WORK/$world-$planner.replay"
     "$LOADTEST" synth --map "$map" --requests 2000 --seed 1 --planner "$planner" \
@@ -111,18 +127,23 @@ for world in rect-230 den520d; do
       rate="$(python3 -c "print(max(1.0, round($top * $pct / 100, 1)))")"
       run "$world-$planner-$pct" "$world" "$planner" "$pct% (open, $rate/s)" "$replay" \
         --rate "$rate"
+      # The floor for the latency target: the empty RPC at the same rate.
+      if [[ $pct == 80 ]]; then
+        run "$world-$planner-ping-80" "$world" "Ping" "$planner's 80% rate (open, $rate/s)" \
+          "$replay" --rate "$rate" --empty
+      fi
     done
   done
 done
-run "ping-via-pool" "-" "Ping via_pool" "max (closed, c=$CONCURRENCY)" "$WORK/rect-230-${PLANNERS%% *}.replay" \
+run "ping-via-pool" "-" "Ping via_pool" "max (closed, c=$CONCURRENCY)" "$WORK/$FIRST_WORLD-${PLANNERS%% *}.replay" \
   --concurrency "$CONCURRENCY" --empty --ping-via-pool
 
 CONFIG="server and load generator on all $(nproc) cores"
 [[ $PIN == 1 ]] && CONFIG="server pinned to CPU 0, load generator to CPU 1"
-python3 - "$WORK/runs.tsv" "$CONFIG" "$DURATION" <<'PY'
+python3 - "$WORK/runs.tsv" "$CONFIG" "$DURATION" "$WORLDS" <<'PY'
 import json, sys
 rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1]) if l.strip()]
-config, duration = sys.argv[2], sys.argv[3]
+config, duration, worlds = sys.argv[2], sys.argv[3], sys.argv[4].split()
 print(f"Config: {config}; {duration} s per run.\n")
 print("| world | call | load | throughput | p50 | p99 | errors | server CPU/req | client CPU/req |")
 print("|---|---|---|---:|---:|---:|---:|---:|---:|")
@@ -140,7 +161,7 @@ for name, world, planner, load, path, server_cpu in rows:
           f'{float(server_cpu) * 1e6 / n:.0f} us{plan} | {j["client_cpu_us_per_request"]:.0f} us |')
     res[name] = (j, float(server_cpu))
 print()
-for world in ("rect-230", "den520d"):
+for world in worlds:
     ping = res.get(f"{world}-ping")
     if not ping:
         continue
@@ -149,7 +170,11 @@ for world in ("rect-230", "den520d"):
         j, _ = res[key]
         ratio = j["throughput_rps"] / ping[0]["throughput_rps"]
         p99_80 = res[f"{world}-{planner}-80"][0]["latency_us"]["p99"] / 1e3
+        floor = res.get(f"{world}-{planner}-ping-80")
+        floor_text = ""
+        if floor:
+            floor_text = f"; Ping at the same rate: p99 {floor[0]['latency_us']['p99'] / 1e3:.2f} ms"
         print(f"- {world} {planner}: PlanPath / Ping throughput {ratio:.3f} "
               f"(target >= 0.5: {'met' if ratio >= 0.5 else 'NOT met'}); p99 at 80% {p99_80:.2f} ms "
-              f"(target <= 2 ms: {'met' if p99_80 <= 2 else 'NOT met'})")
+              f"(target <= 2 ms: {'met' if p99_80 <= 2 else 'NOT met'}){floor_text}")
 PY
