@@ -62,7 +62,8 @@ std::vector<FlagSpec> RunSpecs() {
       {"ping-payload", "BYTES", "payload of each Ping (default 0)"},
       {"ping-via-pool", "", "Ping through the server's planning pool (the hop alone)"},
       {"max-in-flight", "N", "open loop: the most calls in flight (default 10000)"},
-      {"no-retry", "", "disable gRPC retries (of UNAVAILABLE and a server's CANCELLED)"},
+      {"no-retry", "",
+       "no retries (gRPC's of UNAVAILABLE and a server's CANCELLED, nor the wait for a reconnect)"},
       {"wait-for-ready", "", "queue calls while no server is reachable"},
       {"lb", "POLICY", "round_robin (default) or pick_first"},
       {"quiet", "", "no progress line"},
@@ -225,7 +226,10 @@ int RunRun(int argc, char** argv) {
   }
   client_options->channels = static_cast<int>(*connections);
   client_options->wait_for_ready = flags->Has("wait-for-ready");
-  if (flags->Has("no-retry")) client_options->retry.max_attempts = 1;
+  if (flags->Has("no-retry")) {
+    client_options->retry.max_attempts = 1;
+    client_options->reconnect_wait = absl::ZeroDuration();
+  }
   if (auto lb = flags->Get("lb")) client_options->lb_policy = *lb;
 
   auto replay = ReadReplay(*replay_path);

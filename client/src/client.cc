@@ -8,8 +8,10 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -43,6 +45,10 @@ constexpr const char* kIdempotentMethods[] = {"PlanPath", "PlanPaths", "Validate
 // retries a call the client itself cancelled or whose deadline passed, so
 // this retries only what the server gave up on.
 constexpr char kRetryableCodes[] = R"(["UNAVAILABLE", "CANCELLED"])";
+
+// The same rule for the client's own reconnect attempt (ReconnectUntil).
+template <typename Req>
+constexpr bool kIdempotent = !std::is_same_v<Req, v1::DeleteMapRequest>;
 
 absl::Status ToAbsl(const grpc::Status& status) {
   if (status.ok()) return absl::OkStatus();
@@ -211,12 +217,60 @@ class Client::Impl : public std::enable_shared_from_this<Client::Impl> {
     return absl::Now() + timeout;
   }
 
-  void Configure(grpc::ClientContext* ctx, Deadline deadline) const {
+  void Configure(grpc::ClientContext* ctx, Deadline deadline, bool wait_for_ready = false) const {
     ctx->set_deadline(absl::ToChronoTime(deadline));
     if (!options_.bearer_token.empty()) {
       ctx->AddMetadata("authorization", absl::StrCat("Bearer ", options_.bearer_token));
     }
-    if (options_.wait_for_ready) ctx->set_wait_for_ready(true);
+    if (options_.wait_for_ready || wait_for_ready) ctx->set_wait_for_ready(true);
+  }
+
+  // --- Waiting for a server to come back ----------------------------------
+  // gRPC's retries of UNAVAILABLE are over within about a second (jittered
+  // backoff, at most 5 attempts), and a channel whose server went away fails
+  // calls at once until its next reconnect attempt. So an idempotent call that
+  // still ends UNAVAILABLE is sent once more with wait_for_ready, which holds
+  // it until a connection is up: a server restarting takes it as soon as it
+  // listens. The wait ends at `reconnect_wait` or the call's deadline. Only
+  // once a server has answered this client: a target that never answered
+  // (wrong address, TLS refused) fails as fast as gRPC fails it.
+  // Returns the time that attempt may take, or nullopt for no attempt.
+  template <typename Req>
+  std::optional<Deadline> ReconnectUntil(const grpc::Status& status, Deadline deadline) const {
+    if (!kIdempotent<Req> || status.error_code() != grpc::StatusCode::UNAVAILABLE ||
+        options_.wait_for_ready || options_.reconnect_wait <= absl::ZeroDuration() ||
+        !answered_.load(std::memory_order_relaxed)) {
+      return std::nullopt;
+    }
+    const Deadline until = std::min(deadline, absl::Now() + options_.reconnect_wait);
+    if (until <= absl::Now()) return std::nullopt;
+    return until;
+  }
+  // The reconnect attempt's status as the caller sees it: if it only ran
+  // out of the reconnect wait (not the call's deadline), the original
+  // UNAVAILABLE, saying how long no server could be reached.
+  grpc::Status AfterReconnect(const grpc::Status& original, const grpc::Status& attempt,
+                              Deadline until, Deadline deadline) const {
+    if (attempt.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED && until < deadline) {
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                          absl::StrCat(original.error_message(), " (no server reachable within ",
+                                       absl::FormatDuration(options_.reconnect_wait), ")"));
+    }
+    return attempt;
+  }
+  // Notes that a server answered (any status a server, not the transport,
+  // gives).
+  void NoteAnswer(const grpc::Status& status) {
+    switch (status.error_code()) {
+      case grpc::StatusCode::UNAVAILABLE:
+      case grpc::StatusCode::DEADLINE_EXCEEDED:
+      case grpc::StatusCode::CANCELLED:
+        return;
+      default:
+        if (!answered_.load(std::memory_order_relaxed)) {
+          answered_.store(true, std::memory_order_relaxed);
+        }
+    }
   }
 
   size_t NextIndex() { return next_.fetch_add(1, std::memory_order_relaxed) % stubs_.size(); }
@@ -277,7 +331,17 @@ class Client::Impl : public std::enable_shared_from_this<Client::Impl> {
     Configure(&ctx, deadline);
     Resp response;
     grpc::Status status = fn(stubs_[NextIndex()].get(), &ctx, request, &response);
+    NoteAnswer(status);
     if (status.ok()) return response;
+    if (std::optional<Deadline> until = ReconnectUntil<Req>(status, deadline)) {
+      grpc::ClientContext again_ctx;
+      Configure(&again_ctx, *until, /*wait_for_ready=*/true);
+      Resp again_response;
+      grpc::Status again = fn(stubs_[NextIndex()].get(), &again_ctx, request, &again_response);
+      NoteAnswer(again);
+      if (again.ok()) return again_response;
+      status = AfterReconnect(status, again, *until, deadline);
+    }
     const std::string* map_id = MapIdOf(request);
     if (may_reregister && ShouldReregister(status, map_id)) {
       absl::StatusOr<std::string> new_id = ReregisterSync(*map_id, deadline);
@@ -309,9 +373,16 @@ class Client::Impl : public std::enable_shared_from_this<Client::Impl> {
   // --- Asynchronous calls ----------------------------------------------------
   // Starts one RPC; `done` gets the final result (after at most one
   // re-registration and retry). No accounting here: callers do that.
+  // `reconnect`: this is the reconnect attempt (ReconnectUntil), with
+  // wait_for_ready until reconnect->until; reconnect->original is the
+  // UNAVAILABLE it follows.
+  struct ReconnectAttempt {
+    Deadline until;
+    grpc::Status original;
+  };
   template <typename Req, typename Resp>
   void StartAsync(AsyncFn<Req, Resp> fn, Req request, Deadline deadline, bool may_reregister,
-                  Callback<Resp> done) {
+                  Callback<Resp> done, std::optional<ReconnectAttempt> reconnect = std::nullopt) {
     struct State {
       grpc::ClientContext ctx;
       Req request;
@@ -319,14 +390,26 @@ class Client::Impl : public std::enable_shared_from_this<Client::Impl> {
     };
     auto state = std::make_shared<State>();
     state->request = std::move(request);
-    Configure(&state->ctx, deadline);
+    if (reconnect.has_value()) {
+      Configure(&state->ctx, reconnect->until, /*wait_for_ready=*/true);
+    } else {
+      Configure(&state->ctx, deadline);
+    }
     auto self = shared_from_this();
     AsyncStub* stub = stubs_[NextIndex()]->async();
     fn(stub, &state->ctx, &state->request, &state->response,
-       [self, state, fn, deadline, may_reregister,
+       [self, state, fn, deadline, may_reregister, reconnect = std::move(reconnect),
         done = std::move(done)](grpc::Status status) mutable {
+         self->NoteAnswer(status);
          if (status.ok()) {
            done(std::move(state->response));
+           return;
+         }
+         if (reconnect.has_value()) {
+           status = self->AfterReconnect(reconnect->original, status, reconnect->until, deadline);
+         } else if (std::optional<Deadline> until = self->ReconnectUntil<Req>(status, deadline)) {
+           self->StartAsync(fn, std::move(state->request), deadline, may_reregister,
+                            std::move(done), ReconnectAttempt{*until, status});
            return;
          }
          const std::string* map_id = MapIdOf(state->request);
@@ -442,6 +525,7 @@ class Client::Impl : public std::enable_shared_from_this<Client::Impl> {
   std::atomic<uint64_t> next_{0};
   std::atomic<int64_t> started_{0};
   std::atomic<int64_t> reregistrations_{0};
+  std::atomic<bool> answered_{false};  // A server has answered a call.
 
   absl::Mutex flight_mu_;
   int64_t in_flight_ ABSL_GUARDED_BY(flight_mu_) = 0;

@@ -14,6 +14,7 @@
 #include <future>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
@@ -401,6 +402,78 @@ TEST(ClientRestartTest, ReregistersOnceAfterAServerRestartWithoutStore) {
   ASSERT_NE(fifth, nullptr);
   EXPECT_EQ(strict->PlanPath(req).status().code(), absl::StatusCode::kNotFound);
   EXPECT_EQ(strict->stats().reregistrations, 0);
+}
+
+// A server that is gone for longer than gRPC's retries last (their backoff
+// adds up to at most 50 + 100 + 200 + 400 ms): idempotent calls wait for it to
+// come back (ClientOptions::reconnect_wait), blocking and async; a PlanPath
+// whose map the new server lacks is then re-registered.
+TEST(ClientRestartTest, CallsWaitForAServerThatComesBack) {
+  auto queries = ReadScen(SourcePath("examples/maps/warehouse.scen"));
+  ASSERT_FALSE(queries.empty());
+  auto first = StartServer({});
+  ASSERT_NE(first, nullptr);
+  const int port = first->port();
+  ClientOptions options;
+  options.reconnect_wait = absl::Seconds(10);
+  auto client = Connect(first->address(), options);
+  ASSERT_NE(client, nullptr);
+  auto reg = client->RegisterMapFile(kWarehouse);
+  ASSERT_TRUE(reg.ok()) << reg.status();
+  v1::PlanPathRequest req;
+  req.set_map_id(reg->map_id());
+  *req.mutable_start() = P(queries[0].sx, queries[0].sy);
+  *req.mutable_goal() = P(queries[0].gx, queries[0].gy);
+  ASSERT_TRUE(client->PlanPath(req).ok());
+
+  first.reset();
+  std::unique_ptr<server::Server> second;
+  std::thread restarter([&] {
+    absl::SleepFor(absl::Milliseconds(1500));
+    second = StartServer({}, port);
+  });
+  std::promise<absl::StatusOr<v1::PlanPathResponse>> planned;
+  client->PlanPathAsync(
+      req, [&](absl::StatusOr<v1::PlanPathResponse> r) { planned.set_value(std::move(r)); },
+      CallOptions{absl::Seconds(30)});
+  v1::PingRequest ping;
+  ping.set_payload("back");
+  auto pong = client->Ping(ping, CallOptions{absl::Seconds(30)});
+  restarter.join();
+  ASSERT_NE(second, nullptr) << "no server on port " << port;
+  ASSERT_TRUE(pong.ok()) << pong.status();
+  EXPECT_EQ(pong->payload(), "back");
+  auto result = planned.get_future().get();
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->outcome(), v1::OUTCOME_OK);
+  EXPECT_EQ(client->stats().reregistrations, 1);
+}
+
+// A target that never answered is not waited for: with a wait longer than
+// the deadline, waiting would end in DEADLINE_EXCEEDED.
+TEST(ClientRestartTest, ATargetThatNeverAnsweredIsNotWaitedFor) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  socklen_t len = sizeof(addr);
+  ASSERT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+  // Bound but not listening: connections are refused.
+  ClientOptions options;
+  options.target = absl::StrCat("127.0.0.1:", ntohs(addr.sin_port));
+  options.reconnect_wait = absl::Seconds(60);
+  auto client = Client::Create(options);
+  ASSERT_TRUE(client.ok());
+  auto pong = (*client)->Ping({}, CallOptions{absl::Seconds(10)});
+  EXPECT_EQ(pong.status().code(), absl::StatusCode::kUnavailable) << pong.status();
+  std::promise<absl::Status> async;
+  (*client)->ListMapsAsync(
+      [&](absl::StatusOr<v1::ListMapsResponse> r) { async.set_value(r.status()); },
+      CallOptions{absl::Seconds(10)});
+  EXPECT_EQ(async.get_future().get().code(), absl::StatusCode::kUnavailable);
+  ::close(fd);
 }
 
 TEST(ClientRoundRobinTest, SpreadsCallsOverEveryAddress) {

@@ -3,8 +3,9 @@
 // One Client owns one or more gRPC channels to a target and the stubs on them,
 // and wraps every RPC with a deadline (always), the bearer token, retries of
 // idempotent calls on UNAVAILABLE and on a CANCELLED the server sent (gRPC's
-// own retry policy, set in the channel's service config) and a one-time
-// re-registration when a server answers NOT_FOUND for a map this client
+// own retry policy, set in the channel's service config), one more attempt
+// that waits for a server to come back (ClientOptions::reconnect_wait) and a
+// one-time re-registration when a server answers NOT_FOUND for a map this client
 // registered (a server restarted without a store, or a replica that never
 // saw the map).
 //
@@ -86,6 +87,13 @@ struct ClientOptions {
   // Queue calls while the channel is not ready instead of failing them at
   // once (bounded by the call's deadline). Helps across a server restart.
   bool wait_for_ready = false;
+  // Once a server has answered this client, an idempotent call that still
+  // fails with UNAVAILABLE after the retries (the server went away, e.g. it
+  // is restarting) is sent once more with wait_for_ready: it goes through as
+  // soon as a server accepts connections, waiting at most this long (never
+  // past the call's deadline); otherwise the UNAVAILABLE is returned. Zero:
+  // no such attempt. (A target that never answered fails without it.)
+  absl::Duration reconnect_wait = absl::Seconds(2);
   // Separate connections (channels) that calls are spread over, round robin.
   int channels = 1;
   // Channels of Clients with different tags never share a connection (the
