@@ -7,6 +7,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
@@ -300,20 +301,33 @@ TEST_F(ClientTest, HundredsOfAsyncCallsInFlightOnOneChannel) {
   EXPECT_EQ(get.get_future().get().status().code(), absl::StatusCode::kNotFound);
 }
 
-// A listening socket that never speaks HTTP/2: calls to it can only end by
-// their deadline, which the client always sets.
-TEST(ClientDeadlineTest, EveryCallEndsByItsDeadline) {
+// A TCP socket bound to a free loopback port (*port), listening when
+// `listen`; -1 on failure. The caller closes it.
+int LoopbackSocket(bool listen, int* port) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  ASSERT_GE(fd, 0);
+  if (fd < 0) return -1;
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
-  ASSERT_EQ(::listen(fd, 64), 0);
   socklen_t len = sizeof(addr);
-  ASSERT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 ||
+      (listen && ::listen(fd, 64) != 0) ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  *port = ntohs(addr.sin_port);
+  return fd;
+}
+
+// A listening socket that never speaks HTTP/2: calls to it can only end by
+// their deadline, which the client always sets.
+TEST(ClientDeadlineTest, EveryCallEndsByItsDeadline) {
+  int port = 0;
+  const int fd = LoopbackSocket(/*listen=*/true, &port);
+  ASSERT_GE(fd, 0);
   ClientOptions options;
-  options.target = absl::StrCat("127.0.0.1:", ntohs(addr.sin_port));
+  options.target = absl::StrCat("127.0.0.1:", port);
   options.default_deadline = absl::Milliseconds(300);
   auto client = Client::Create(options);
   ASSERT_TRUE(client.ok());
@@ -339,20 +353,40 @@ TEST_F(ClientTest, UnknownMapIsNotFoundWithoutReregistration) {
   EXPECT_EQ(client_->stats().reregistrations, 0);
 }
 
-TEST(ClientRestartTest, ReregistersOnceAfterAServerRestartWithoutStore) {
-  auto queries = ReadScen(SourcePath("examples/maps/warehouse.scen"));
-  auto first = StartServer({});
-  ASSERT_NE(first, nullptr);
-  const int port = first->port();
-  auto client = Connect(first->address());
-  ASSERT_NE(client, nullptr);
-  auto reg = client->RegisterMapFile(kWarehouse);
-  ASSERT_TRUE(reg.ok()) << reg.status();
-  v1::PlanPathRequest req;
-  req.set_map_id(reg->map_id());
-  *req.mutable_start() = P(queries[0].sx, queries[0].sy);
-  *req.mutable_goal() = P(queries[0].gx, queries[0].gy);
-  ASSERT_TRUE(client->PlanPath(req).ok());
+// A server on a fixed port, a client that registered the warehouse on it and
+// planned once; the tests then restart the server on the same port.
+class ClientRestartTest : public ::testing::Test {
+ protected:
+  void StartAndRegister(ClientOptions options = {}) {
+    auto queries = ReadScen(SourcePath("examples/maps/warehouse.scen"));
+    ASSERT_FALSE(queries.empty());
+    first_ = StartServer({});
+    ASSERT_NE(first_, nullptr);
+    port_ = first_->port();
+    client_ = Connect(first_->address(), options);
+    ASSERT_NE(client_, nullptr);
+    auto reg = client_->RegisterMapFile(kWarehouse);
+    ASSERT_TRUE(reg.ok()) << reg.status();
+    map_id_ = reg->map_id();
+    req_.set_map_id(map_id_);
+    *req_.mutable_start() = P(queries[0].sx, queries[0].sy);
+    *req_.mutable_goal() = P(queries[0].gx, queries[0].gy);
+    ASSERT_TRUE(client_->PlanPath(req_).ok());
+  }
+
+  std::unique_ptr<server::Server> first_;
+  int port_ = 0;
+  std::unique_ptr<Client> client_;
+  std::string map_id_;
+  v1::PlanPathRequest req_;
+};
+
+TEST_F(ClientRestartTest, ReregistersOnceAfterAServerRestartWithoutStore) {
+  ASSERT_NO_FATAL_FAILURE(StartAndRegister());
+  auto& first = first_;
+  const int port = port_;
+  auto& client = client_;
+  const v1::PlanPathRequest& req = req_;
 
   // The server restarts on the same port with no store: the map is gone.
   first.reset();
@@ -367,7 +401,7 @@ TEST(ClientRestartTest, ReregistersOnceAfterAServerRestartWithoutStore) {
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_EQ(r->outcome(), v1::OUTCOME_OK);
   EXPECT_EQ(client->stats().reregistrations, 1);
-  EXPECT_TRUE(other->GetMap(reg->map_id()).ok());
+  EXPECT_TRUE(other->GetMap(map_id_).ok());
 
   // Again, with many async calls at once: they share re-registrations and
   // all succeed.
@@ -408,25 +442,15 @@ TEST(ClientRestartTest, ReregistersOnceAfterAServerRestartWithoutStore) {
 // adds up to at most 50 + 100 + 200 + 400 ms): idempotent calls wait for it to
 // come back (ClientOptions::reconnect_wait), blocking and async; a PlanPath
 // whose map the new server lacks is then re-registered.
-TEST(ClientRestartTest, CallsWaitForAServerThatComesBack) {
-  auto queries = ReadScen(SourcePath("examples/maps/warehouse.scen"));
-  ASSERT_FALSE(queries.empty());
-  auto first = StartServer({});
-  ASSERT_NE(first, nullptr);
-  const int port = first->port();
+TEST_F(ClientRestartTest, CallsWaitForAServerThatComesBack) {
   ClientOptions options;
   options.reconnect_wait = absl::Seconds(10);
-  auto client = Connect(first->address(), options);
-  ASSERT_NE(client, nullptr);
-  auto reg = client->RegisterMapFile(kWarehouse);
-  ASSERT_TRUE(reg.ok()) << reg.status();
-  v1::PlanPathRequest req;
-  req.set_map_id(reg->map_id());
-  *req.mutable_start() = P(queries[0].sx, queries[0].sy);
-  *req.mutable_goal() = P(queries[0].gx, queries[0].gy);
-  ASSERT_TRUE(client->PlanPath(req).ok());
+  ASSERT_NO_FATAL_FAILURE(StartAndRegister(options));
+  const int port = port_;
+  auto& client = client_;
+  const v1::PlanPathRequest& req = req_;
 
-  first.reset();
+  first_.reset();
   std::unique_ptr<server::Server> second;
   std::thread restarter([&] {
     absl::SleepFor(absl::Milliseconds(1500));
@@ -451,18 +475,13 @@ TEST(ClientRestartTest, CallsWaitForAServerThatComesBack) {
 
 // A target that never answered is not waited for: with a wait longer than
 // the deadline, waiting would end in DEADLINE_EXCEEDED.
-TEST(ClientRestartTest, ATargetThatNeverAnsweredIsNotWaitedFor) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  ASSERT_GE(fd, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
-  socklen_t len = sizeof(addr);
-  ASSERT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+TEST(ClientReconnectTest, ATargetThatNeverAnsweredIsNotWaitedFor) {
   // Bound but not listening: connections are refused.
+  int port = 0;
+  const int fd = LoopbackSocket(/*listen=*/false, &port);
+  ASSERT_GE(fd, 0);
   ClientOptions options;
-  options.target = absl::StrCat("127.0.0.1:", ntohs(addr.sin_port));
+  options.target = absl::StrCat("127.0.0.1:", port);
   options.reconnect_wait = absl::Seconds(60);
   auto client = Client::Create(options);
   ASSERT_TRUE(client.ok());
