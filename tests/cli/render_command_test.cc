@@ -1,7 +1,6 @@
 // End-to-end tests of `dpnav render`: runs the binary on small map files
 // written here, parses the SVG with expat and the JSON line it prints, and
 // checks exit codes on bad flags and bad input.
-#include <expat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,6 +18,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/testing/svg_check.h"
 
 namespace dpnav {
 namespace {
@@ -104,40 +104,8 @@ class RenderCommandTest : public ::testing::Test {
   std::string world_, grid_, grid_scen_;
 };
 
-struct Svg {
-  bool ok = false;
-  std::string error;
-  std::map<std::string, std::vector<std::map<std::string, std::string>>> by_class;
-  std::string root;
-  size_t Count(const std::string& cls) const {
-    auto it = by_class.find(cls);
-    return it == by_class.end() ? 0 : it->second.size();
-  }
-};
-
-Svg ParseSvg(const std::string& xml) {
-  Svg svg;
-  std::unique_ptr<XML_ParserStruct, void (*)(XML_Parser)> parser(XML_ParserCreate("UTF-8"),
-                                                                 XML_ParserFree);
-  XML_SetUserData(parser.get(), &svg);
-  XML_SetStartElementHandler(parser.get(),
-                             [](void* data, const XML_Char* name, const XML_Char** atts) {
-                               auto* s = static_cast<Svg*>(data);
-                               if (s->root.empty()) s->root = name;
-                               std::map<std::string, std::string> attrs;
-                               for (int k = 0; atts[k] != nullptr; k += 2)
-                                 attrs[atts[k]] = atts[k + 1];
-                               if (attrs.count("class"))
-                                 s->by_class[attrs["class"]].push_back(attrs);
-                             });
-  if (XML_Parse(parser.get(), xml.data(), static_cast<int>(xml.size()), XML_TRUE) ==
-      XML_STATUS_ERROR) {
-    svg.error = XML_ErrorString(XML_GetErrorCode(parser.get()));
-    return svg;
-  }
-  svg.ok = true;
-  return svg;
-}
+using dpnav::testing::ParsedSvg;
+using dpnav::testing::ParseSvgText;
 
 TEST_F(RenderCommandTest, RectWorldWithPathsIterationsAndPng) {
   const bool have_png = std::system("command -v rsvg-convert > /dev/null 2>&1") == 0;
@@ -160,7 +128,7 @@ TEST_F(RenderCommandTest, RectWorldWithPathsIterationsAndPng) {
 
   const std::string text = Slurp(Path("out.svg"));
   EXPECT_EQ(info.at("svg_bytes").get<size_t>(), text.size());
-  Svg svg = ParseSvg(text);
+  ParsedSvg svg = ParseSvgText(text);
   ASSERT_TRUE(svg.ok) << svg.error;
   EXPECT_EQ(svg.root, "svg");
   EXPECT_EQ(svg.Count("obstacle"), 3u);
@@ -182,7 +150,7 @@ TEST_F(RenderCommandTest, MovingAiGridIsDrawnYDownFromTheScenario) {
                   "--size", "120", "--out", Path("grid.svg")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.info.at("units"), "cells");
-  Svg svg = ParseSvg(Slurp(Path("grid.svg")));
+  ParsedSvg svg = ParseSvgText(Slurp(Path("grid.svg")));
   ASSERT_TRUE(svg.ok) << svg.error;
   EXPECT_EQ(svg.Count("grid-blocked"), 1u);
   ASSERT_EQ(svg.Count("start"), 1u);
@@ -201,7 +169,7 @@ TEST_F(RenderCommandTest, ThinningStepsAndRobotRadius) {
                   "--out", Path("thin.svg")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.info.at("thinning_iterations"), 2);
-  Svg svg = ParseSvg(Slurp(Path("thin.svg")));
+  ParsedSvg svg = ParseSvgText(Slurp(Path("thin.svg")));
   ASSERT_TRUE(svg.ok) << svg.error;
   EXPECT_EQ(svg.Count("raster"), 1u);
   EXPECT_EQ(svg.Count("skeleton-arcs"), 0u);
@@ -210,7 +178,7 @@ TEST_F(RenderCommandTest, ThinningStepsAndRobotRadius) {
   r = Render({"--map", world_, "--robot-radius", "1.5", "--from", "5,45", "--to", "95,5",
               "--planner", "skeleton", "--out", Path("radius.svg")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  svg = ParseSvg(Slurp(Path("radius.svg")));
+  svg = ParseSvgText(Slurp(Path("radius.svg")));
   ASSERT_TRUE(svg.ok) << svg.error;
   EXPECT_EQ(svg.Count("obstacle"), 3u);
   EXPECT_EQ(svg.Count("obstacle-original"), 3u);
@@ -223,7 +191,7 @@ TEST_F(RenderCommandTest, FailedQueryIsANoteNotAnError) {
   EXPECT_TRUE(r.info.at("paths").empty());
   ASSERT_FALSE(r.info.at("notes").empty());
   EXPECT_THAT(r.info["notes"][0].get<std::string>(), HasSubstr("START_OCCUPIED"));
-  EXPECT_TRUE(ParseSvg(Slurp(Path("f.svg"))).ok);
+  EXPECT_TRUE(ParseSvgText(Slurp(Path("f.svg"))).ok);
 }
 
 TEST_F(RenderCommandTest, BadFlagsAndInputsHaveTheirExitCodes) {

@@ -25,6 +25,7 @@ namespace {
 
 using dpnav::testing::CliBinary;
 using dpnav::testing::CommandResult;
+using dpnav::testing::CountLines;
 using dpnav::testing::RunCommand;
 using dpnav::testing::SourcePath;
 using dpnav::testing::TempDir;
@@ -34,8 +35,6 @@ const std::string kWarehouse = SourcePath("examples/maps/warehouse.json");
 const std::string kTinyScen = SourcePath("tests/data/cli/tiny_world.scen");
 const std::string kTinyWorld = SourcePath("tests/data/cli/tiny_world.json");
 constexpr int kMaxMessageBytes = 1 << 20;
-
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 // A valid 4 x 3 PGM (254 = free) and a YAML naming `image`.
 std::string Pgm() { return std::string("P5\n4 3\n255\n") + std::string(12, '\xfe'); }
@@ -257,13 +256,13 @@ TEST_F(CliBadInputTest, EachMalformedInputExitsNonZeroWithOneLine) {
     const CommandResult r = Dpnav(c.server, c.args);
     EXPECT_EQ(r.exit_code, c.exit_code) << r.err << r.out;
     if (c.status_line) {
-      ASSERT_EQ(Lines(r.out), 1) << r.out;
+      ASSERT_EQ(CountLines(r.out), 1) << r.out;
       const auto line = nlohmann::json::parse(r.out);
       EXPECT_EQ(line["status"], c.fragment);
       EXPECT_FALSE(line["message"].get<std::string>().empty());
       continue;
     }
-    EXPECT_EQ(Lines(r.err), 1) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
     EXPECT_TRUE(absl::StrContains(r.err, "error")) << r.err;
     EXPECT_TRUE(absl::StrContains(r.err, c.fragment)) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
@@ -273,7 +272,7 @@ TEST_F(CliBadInputTest, EachMalformedInputExitsNonZeroWithOneLine) {
   // Nothing was registered by a failed case, and the server still plans.
   r = Dpnav(true, {"maps"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Lines(r.out), 1) << r.out;
+  EXPECT_EQ(CountLines(r.out), 1) << r.out;
   r = Dpnav(true, plan);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   // W = 0 is not an error: it is the default.

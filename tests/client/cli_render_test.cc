@@ -18,14 +18,13 @@ namespace {
 
 using dpnav::testing::CliBinary;
 using dpnav::testing::CommandResult;
+using dpnav::testing::CountLines;
 using dpnav::testing::ParsedSvg;
 using dpnav::testing::ParseSvgText;
 using dpnav::testing::ReadWholeFile;
 using dpnav::testing::RunCommand;
 using dpnav::testing::SourcePath;
 using dpnav::testing::TempDir;
-
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 class CliRenderTest : public ::testing::Test {
  protected:
@@ -57,7 +56,7 @@ TEST_F(CliRenderTest, WritesAnSvgThatParses) {
   auto r = Dpnav({"render", "--map-id", id_, "--from", "500,500", "--to", "19500,11500",
                   "--planner", "dp_plus", "--units", "mm", "--size", "600", "--out", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  ASSERT_EQ(Lines(r.out), 1) << r.out;
+  ASSERT_EQ(CountLines(r.out), 1) << r.out;
   const auto info = nlohmann::json::parse(r.out);
   EXPECT_EQ(info["content_type"], "image/svg+xml");
   ASSERT_EQ(info["paths"].size(), 2u) << r.out;
@@ -131,7 +130,7 @@ TEST_F(CliRenderTest, ErrorsAreOneLineWithTheirExitCode) {
   for (const Case& c : cases) {
     auto r = Dpnav(c.args);
     EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(c.args, " ") << ": " << r.err;
-    EXPECT_EQ(Lines(r.err), 1) << absl::StrJoin(c.args, " ") << ": " << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << absl::StrJoin(c.args, " ") << ": " << r.err;
   }
   // The server's code is named in the message.
   auto r = Dpnav({"render", "--map-id", "m_0123456789abcdef0123456789abcdef", "--from", "1,1",

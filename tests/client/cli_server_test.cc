@@ -16,12 +16,11 @@ namespace {
 
 using dpnav::testing::CliBinary;
 using dpnav::testing::CommandResult;
+using dpnav::testing::CountLines;
 using dpnav::testing::RunCommand;
 using dpnav::testing::SourcePath;
 
 const std::string kWarehouse = SourcePath("examples/maps/warehouse.json");
-
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 class CliServerTest : public ::testing::Test {
  protected:
@@ -55,7 +54,7 @@ TEST_F(CliServerTest, HealthExitsZeroWhenServing) {
   server_->Shutdown();
   r = Dpnav({"--deadline-ms", "2000", "health"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_TRUE(r.out.empty());
 }
 
@@ -63,7 +62,7 @@ TEST_F(CliServerTest, RegisterMapsPlan) {
   auto r = Dpnav({"--token", "tok", "register", kWarehouse});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string id(absl::StripTrailingAsciiWhitespace(r.out));
-  ASSERT_EQ(Lines(r.out), 1);
+  ASSERT_EQ(CountLines(r.out), 1);
   auto client = Client::Create(dpnav::testing::TargetOptions(server_->address()));
   ASSERT_TRUE(client.ok());
   auto maps = (*client)->ListMaps();
@@ -77,12 +76,12 @@ TEST_F(CliServerTest, RegisterMapsPlan) {
   // Without the token the server refuses: one line, exit 1.
   r = Dpnav({"register", kWarehouse});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("UNAUTHENTICATED"), std::string::npos) << r.err;
 
   r = Dpnav({"maps"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(Lines(r.out), 1);
+  EXPECT_EQ(CountLines(r.out), 1);
   EXPECT_EQ(r.out.rfind(id, 0), 0u) << r.out;
   EXPECT_NE(r.out.find("warehouse"), std::string::npos);
   r = Dpnav({"maps", "--json"});
@@ -94,7 +93,7 @@ TEST_F(CliServerTest, RegisterMapsPlan) {
   // --json: one object in the plan-batch line format.
   r = Dpnav({"plan", "--map", id, "--from", "500,500", "--to", "19500,11500", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  ASSERT_EQ(Lines(r.out), 1);
+  ASSERT_EQ(CountLines(r.out), 1);
   auto line = nlohmann::ordered_json::parse(r.out);
   std::vector<std::string> keys;
   for (const auto& [k, v] : line.items()) keys.push_back(k);
@@ -123,7 +122,7 @@ TEST_F(CliServerTest, RegisterMapsPlan) {
   EXPECT_TRUE(line.contains("message"));
   r = Dpnav({"plan", "--map", id, "--from", "-5,-5", "--to", "19500,11500"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
 
   r = Dpnav({"get", id});
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -158,7 +157,7 @@ TEST_F(CliServerTest, ErrorsAreOneLineWithTheirExitCode) {
   for (const Case& c : cases) {
     auto r = Dpnav(c.args);
     EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(c.args, " ") << ": " << r.err;
-    EXPECT_EQ(Lines(r.err), 1) << absl::StrJoin(c.args, " ") << ": " << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << absl::StrJoin(c.args, " ") << ": " << r.err;
   }
   auto r = Dpnav({"help"});
   EXPECT_EQ(r.exit_code, 0);
