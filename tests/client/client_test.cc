@@ -464,10 +464,12 @@ TEST_F(ClientRestartTest, CallsWaitForAServerThatComesBack) {
   ping.set_payload("back");
   auto pong = client->Ping(ping, CallOptions{absl::Seconds(30)});
   restarter.join();
+  // The async call's result before any assertion can return (its callback
+  // writes to `planned`, a local).
+  auto result = planned.get_future().get();
   ASSERT_NE(second, nullptr) << "no server on port " << port;
   ASSERT_TRUE(pong.ok()) << pong.status();
   EXPECT_EQ(pong->payload(), "back");
-  auto result = planned.get_future().get();
   ASSERT_TRUE(result.ok()) << result.status();
   EXPECT_EQ(result->outcome(), v1::OUTCOME_OK);
   EXPECT_EQ(client->stats().reregistrations, 1);
