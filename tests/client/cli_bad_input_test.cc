@@ -57,14 +57,10 @@ class CliBadInputTest : public ::testing::Test {
  protected:
   void SetUp() override {
     server::ServerOptions options;
-    options.listen = "127.0.0.1";
-    options.port = 0;
-    options.workers = 2;
     options.max_message_bytes = kMaxMessageBytes;
     options.max_map_cells = 1 << 20;
-    server_ = std::make_unique<server::Server>(options);
-    absl::Status s = server_->Start();
-    ASSERT_TRUE(s.ok()) << s;
+    server_ = dpnav::testing::StartLoopbackServer(options);
+    ASSERT_NE(server_, nullptr);
   }
 
   CommandResult Dpnav(bool server, std::vector<std::string> args) {

@@ -29,13 +29,8 @@ using dpnav::testing::TempDir;
 class CliRenderTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    server::ServerOptions options;
-    options.listen = "127.0.0.1";
-    options.port = 0;
-    options.workers = 2;
-    server_ = std::make_unique<server::Server>(options);
-    absl::Status s = server_->Start();
-    ASSERT_TRUE(s.ok()) << s;
+    server_ = dpnav::testing::StartLoopbackServer();
+    ASSERT_NE(server_, nullptr);
     auto r = Dpnav({"register", SourcePath("examples/maps/warehouse.json")});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     id_ = std::string(absl::StripTrailingAsciiWhitespace(r.out));

@@ -26,13 +26,9 @@ class CliServerTest : public ::testing::Test {
  protected:
   void SetUp() override {
     server::ServerOptions options;
-    options.listen = "127.0.0.1";
-    options.port = 0;
-    options.workers = 2;
     options.auth_token = "tok";
-    server_ = std::make_unique<server::Server>(options);
-    absl::Status s = server_->Start();
-    ASSERT_TRUE(s.ok()) << s;
+    server_ = dpnav::testing::StartLoopbackServer(options);
+    ASSERT_NE(server_, nullptr);
   }
 
   CommandResult Dpnav(std::vector<std::string> args) {

@@ -65,14 +65,8 @@ v1::Point P(double x, double y) {
 // An in-process server on 127.0.0.1 (port 0: a free one), with a queue deep
 // enough for the hundreds of calls the async test keeps in flight.
 std::unique_ptr<server::Server> StartServer(server::ServerOptions options, int port = 0) {
-  options.listen = "127.0.0.1";
-  options.port = port;
   options.queue = 1024;
-  if (options.workers == 0) options.workers = 2;
-  auto server = std::make_unique<server::Server>(std::move(options));
-  absl::Status s = server->Start();
-  EXPECT_TRUE(s.ok()) << s;
-  return s.ok() ? std::move(server) : nullptr;
+  return dpnav::testing::StartLoopbackServer(std::move(options), port);
 }
 
 std::unique_ptr<Client> Connect(const std::string& target, ClientOptions options = {}) {

@@ -27,6 +27,7 @@
 #include "core/scenario.h"
 #include "dpnav/client.h"
 #include "gtest/gtest.h"
+#include "server/server.h"
 
 namespace dpnav::testing {
 
@@ -153,6 +154,29 @@ inline ClientOptions TargetOptions(const std::string& target) {
   ClientOptions options;
   options.target = target;
   return options;
+}
+
+// A client for tests that restart the server under load: 30 s deadlines and
+// wait_for_ready, so calls sent while no server listens wait for the next.
+inline ClientOptions RestartTolerantOptions(const std::string& target) {
+  ClientOptions options = TargetOptions(target);
+  options.default_deadline = absl::Seconds(30);
+  options.wait_for_ready = true;
+  return options;
+}
+
+// Starts an in-process dpnav server with `options` on 127.0.0.1:`port` (0:
+// a free one), with 2 workers unless `options` sets them. A failure fails
+// the calling test and returns null.
+inline std::unique_ptr<server::Server> StartLoopbackServer(server::ServerOptions options = {},
+                                                           int port = 0) {
+  options.listen = "127.0.0.1";
+  options.port = port;
+  if (options.workers == 0) options.workers = 2;
+  auto server = std::make_unique<server::Server>(std::move(options));
+  const absl::Status s = server->Start();
+  EXPECT_TRUE(s.ok()) << s;
+  return s.ok() ? std::move(server) : nullptr;
 }
 
 // Polls grpc.health.v1 until SERVING (or `timeout`).

@@ -25,12 +25,9 @@ TEST(PythonExampleTest, FleetManagerRegistersAndPlansForEveryRobot) {
     GTEST_SKIP() << "no Python stubs (needs python3-grpcio and grpc_python_plugin; build the "
                     "dpnav_python_stubs target)";
   }
-  server::ServerOptions options;
-  options.listen = "127.0.0.1";
-  options.port = 0;
-  options.workers = 2;
-  server::Server server(options);
-  ASSERT_TRUE(server.Start().ok());
+  auto started = dpnav::testing::StartLoopbackServer();
+  ASSERT_NE(started, nullptr);
+  server::Server& server = *started;
 
   auto r = RunCommand({"/usr/bin/env", "PYTHONPATH=" + gen, python,
                        SourcePath("client/python/fleet_manager.py"), "--target", server.address(),

@@ -180,11 +180,7 @@ TEST(RestartTest, ALoadThroughAServerRestartLosesNoIdempotentCall) {
   auto server = ServerProcess::Start({"--map-store", store.path()});
   ASSERT_NE(server, nullptr);
   const int port = server->port();
-  ClientOptions options;
-  options.target = server->address();
-  options.default_deadline = absl::Seconds(30);
-  options.wait_for_ready = true;
-  auto client = Client::Create(options);
+  auto client = Client::Create(dpnav::testing::RestartTolerantOptions(server->address()));
   ASSERT_TRUE(client.ok()) << client.status();
   const auto queries = ReadScenarioQueries(SourcePath("examples/maps/warehouse.scen"));
   auto reg = (*client)->RegisterMapFile(SourcePath("examples/maps/warehouse.json"));

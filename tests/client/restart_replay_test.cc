@@ -45,11 +45,7 @@ TEST(RestartReplayTest, SigtermAndRestartUnderPlanGetValidateLoadLosesNoCall) {
   auto server = ServerProcess::Start({"--map-store", store.path(), "--shutdown-grace", "5s"});
   ASSERT_NE(server, nullptr);
   const int port = server->port();
-  ClientOptions options;
-  options.target = server->address();
-  options.default_deadline = absl::Seconds(30);
-  options.wait_for_ready = true;
-  auto client_or = Client::Create(options);
+  auto client_or = Client::Create(dpnav::testing::RestartTolerantOptions(server->address()));
   ASSERT_TRUE(client_or.ok()) << client_or.status();
   Client& client = **client_or;
   const auto queries = ReadScenarioQueries(SourcePath("examples/maps/warehouse.scen"));
