@@ -49,11 +49,11 @@
 #include <string>
 #include <vector>
 
-#include "core/map.h"
-#include "core/map_io.h"
-#include "core/planner.h"
-#include "core/prepared_map.h"
-#include "core/scenario.h"
+#include "core/planning/map.h"
+#include "core/io/map_io.h"
+#include "core/planning/planner.h"
+#include "core/planning/prepared_map.h"
+#include "core/io/scenario.h"
 
 namespace dpnav {
 namespace {

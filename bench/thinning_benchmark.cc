@@ -25,13 +25,13 @@
 #include <string>
 #include <vector>
 
-#include "core/collision.h"
-#include "core/map.h"
-#include "core/map_io.h"
-#include "core/raster.h"
-#include "core/scenario.h"
-#include "core/skeleton_graph.h"
-#include "core/thinning.h"
+#include "core/planning/collision.h"
+#include "core/planning/map.h"
+#include "core/io/map_io.h"
+#include "core/planning/raster.h"
+#include "core/io/scenario.h"
+#include "core/planning/skeleton_graph.h"
+#include "core/planning/thinning.h"
 
 namespace dpnav {
 namespace {

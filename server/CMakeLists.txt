@@ -32,7 +32,7 @@ target_include_directories(dpnav_server_lib PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_options(dpnav_server_lib PRIVATE ${DPNAV_WARNINGS})
 target_link_libraries(dpnav_server_lib
-  PUBLIC dpnav_core dpnav_grpc dpnav_proto gRPC::grpc++ gRPC::grpc++_reflection
+  PUBLIC dpnav_planning dpnav_map_io dpnav_render dpnav_grpc dpnav_proto gRPC::grpc++ gRPC::grpc++_reflection
          spdlog::spdlog absl::flags absl::flags_parse absl::flags_usage
          absl::flags_reflection absl::status absl::statusor absl::strings
          absl::synchronization absl::time absl::flat_hash_map

@@ -9,8 +9,8 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
-#include "core/map_io.h"
-#include "core/status_macros.h"
+#include "core/io/map_io.h"
+#include "core/planning/status_macros.h"
 #include "server/byte_codec.h"
 
 namespace dpnav::server {

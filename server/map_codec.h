@@ -20,8 +20,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/map.h"
-#include "core/prepared_map.h"
+#include "core/planning/map.h"
+#include "core/planning/prepared_map.h"
 #include "dpnav/v1/dpnav.pb.h"
 
 namespace dpnav::server {

@@ -30,8 +30,8 @@
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
-#include "core/prepared_map.h"
-#include "core/stop_condition.h"
+#include "core/planning/prepared_map.h"
+#include "core/planning/stop_condition.h"
 #include "server/map_codec.h"
 #include "server/map_store.h"
 

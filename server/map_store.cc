@@ -15,7 +15,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
 #include "absl/time/clock.h"
-#include "core/status_macros.h"
+#include "core/planning/status_macros.h"
 #include "server/byte_codec.h"
 
 namespace dpnav::server {

@@ -6,7 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
-#include "core/planner.h"
+#include "core/planning/planner.h"
 #include "google/protobuf/arena.h"
 #include "grpcpp/support/message_allocator.h"
 #include "server/render_handler.h"

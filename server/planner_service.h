@@ -21,7 +21,7 @@
 #include <string>
 
 #include "absl/functional/function_ref.h"
-#include "core/plan_types.h"
+#include "core/planning/plan_types.h"
 #include "dpnav/v1/dpnav.grpc.pb.h"
 #include "server/bearer_auth.h"
 #include "server/map_codec.h"

@@ -9,10 +9,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
-#include "core/internal/render_plan.h"
-#include "core/internal/render_png.h"
-#include "core/render.h"
-#include "core/status_macros.h"
+#include "core/render/render_plan.h"
+#include "core/render/render_png.h"
+#include "core/render/render.h"
+#include "core/planning/status_macros.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
 
@@ -108,7 +108,7 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
                              const StopCondition& stop, Metrics* metrics,
                              v1::RenderPathResponse* response) {
   const absl::Time started = absl::Now();
-  internal::PictureRequest picture;
+  PictureRequest picture;
   picture.start = Vec2(request.start().x(), request.start().y());
   picture.goal = Vec2(request.goal().x(), request.goal().y());
   picture.planners = DrawnPlanners(request);
@@ -120,8 +120,8 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
                                      ? static_cast<int>(kRenderDefaultIterationsDrawn)
                                      : static_cast<int>(request.iterations_drawn());
   picture.units = request.units();
-  absl::StatusOr<internal::PicturePaths> planned =
-      internal::PlanPicturePaths(prepared, picture, stop);
+  absl::StatusOr<PicturePaths> planned =
+      PlanPicturePaths(prepared, picture, stop);
   if (!planned.ok()) return ToGrpcStatus(planned.status());
 
   // One entry per planner: the skeleton first, then the drawn planners.
@@ -175,7 +175,7 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
   if (!svg.ok()) return ToGrpcStatus(svg.status());
 
   if (request.format() == v1::IMAGE_FORMAT_PNG) {
-    absl::StatusOr<std::string> png = internal::SvgToPng(*svg, stop);
+    absl::StatusOr<std::string> png = SvgToPng(*svg, stop);
     if (!png.ok()) return ToGrpcStatus(png.status());
     response->set_image(*std::move(png));
     response->set_content_type("image/png");

@@ -1,6 +1,6 @@
 // The RenderPath RPC's work (dpnav.v1): the picture `dpnav render` draws, made
 // on the server's cached PreparedMap with the same core code (core/render.h
-// and internal::PlanPicturePaths), as SVG or PNG bytes.
+// and PlanPicturePaths), as SVG or PNG bytes.
 //
 // planner_service.cc's reactor calls CheckRenderPath (no map needed) and then
 // hands RenderPathJob to the planning pool; the job looks the map up, plans
@@ -17,8 +17,8 @@
 
 #include "absl/status/status.h"
 #include "absl/time/time.h"
-#include "core/prepared_map.h"
-#include "core/stop_condition.h"
+#include "core/planning/prepared_map.h"
+#include "core/planning/stop_condition.h"
 #include "dpnav/v1/dpnav.pb.h"
 #include "grpcpp/support/status.h"
 #include "server/map_registry.h"

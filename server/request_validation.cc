@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
-#include "core/status_macros.h"
+#include "core/planning/status_macros.h"
 #include "server/map_codec.h"
 
 namespace dpnav::server {

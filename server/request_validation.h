@@ -13,7 +13,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/plan_types.h"
+#include "core/planning/plan_types.h"
 #include "dpnav/v1/dpnav.pb.h"
 
 namespace dpnav::server {

@@ -23,7 +23,7 @@
 #include "absl/status/status.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
-#include "core/map.h"
+#include "core/planning/map.h"
 #include "server/map_registry.h"
 #include "server/map_store.h"
 #include "server/metrics.h"

@@ -9,7 +9,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
-#include "core/plan_types.h"
+#include "core/planning/plan_types.h"
 #include "dpnav/v1/dpnav.pb.h"
 #include "grpcpp/support/status.h"
 

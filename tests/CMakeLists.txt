@@ -2,10 +2,14 @@ include(GoogleTest)
 
 # Each *_test.cc is its own executable so one area can be built and run alone.
 function(dpnav_add_tests dir)
+  cmake_parse_arguments(arg "" "" "EXCLUDE" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
   foreach(src ${srcs})
     get_filename_component(name ${src} NAME_WE)
-    add_executable(${name} ${src} ${ARGN})
+    if(name IN_LIST arg_EXCLUDE)
+      continue()
+    endif()
+    add_executable(${name} ${src})
     target_compile_options(${name} PRIVATE ${DPNAV_WARNINGS})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE ${DPNAV_TEST_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
@@ -43,51 +47,57 @@ if("thread" IN_LIST DPNAV_SANITIZE)
   target_link_options(dpnav_tsan_shim INTERFACE -rdynamic)
 endif()
 
-set(DPNAV_TEST_LIBS dpnav_core dpnav_testing)
+set(DPNAV_CORE_LIBS dpnav_planning dpnav_map_io dpnav_render)
 add_library(dpnav_testing STATIC testing/test_support.cc testing/brute_force.cc)
 target_include_directories(dpnav_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dpnav_testing PRIVATE ${DPNAV_WARNINGS})
 target_compile_definitions(dpnav_testing PRIVATE DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(dpnav_testing PUBLIC dpnav_core GTest::gtest)
-dpnav_add_tests(core)
-# End-to-end tests of the dpnav binary (they run it, so it must be built first).
-dpnav_add_tests(cli)
-add_dependencies(cli_test dpnav)
+target_link_libraries(dpnav_testing PUBLIC dpnav_planning dpnav_map_io GTest::gtest)
+
+# Tests mirror the libraries: tests/core/<folder>/ tests core/<folder>/ (and
+# only these may include that folder's internal/ headers).
+set(DPNAV_TEST_LIBS dpnav_planning dpnav_map_io dpnav_testing)
+dpnav_add_tests(core/planning)
+dpnav_add_tests(core/io)
+set(DPNAV_TEST_LIBS dpnav_render dpnav_planning dpnav_map_io dpnav_testing)
+dpnav_add_tests(core/render)
+find_package(EXPAT REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 # render_test parses the SVG it renders with expat (Debian: libexpat1-dev).
-if(TARGET render_test)
-  find_package(EXPAT REQUIRED)
-  target_link_libraries(render_test PRIVATE EXPAT::EXPAT)
-endif()
-# `dpnav render` end to end (runs the binary, parses its SVG with expat).
-if(TARGET render_command_test)
-  find_package(EXPAT REQUIRED)
-  find_package(nlohmann_json 3 REQUIRED)
-  add_dependencies(render_command_test dpnav)
-  target_link_libraries(render_command_test PRIVATE EXPAT::EXPAT nlohmann_json::nlohmann_json)
-endif()
+target_link_libraries(render_test PRIVATE EXPAT::EXPAT)
 
 # Server and client tests: their owners set the libraries these link (see
 # server/CMakeLists.txt and client/CMakeLists.txt, which define the targets).
 if(DPNAV_BUILD_SERVER AND TARGET dpnav_server_lib)
-  set(DPNAV_TEST_LIBS dpnav_core dpnav_testing dpnav_server_lib)
+  set(DPNAV_TEST_LIBS ${DPNAV_CORE_LIBS} dpnav_testing dpnav_server_lib)
   dpnav_add_tests(server)
 endif()
 if(DPNAV_BUILD_SERVER AND TARGET dpnav_client)
-  set(DPNAV_TEST_LIBS dpnav_core dpnav_testing dpnav_client)
+  set(DPNAV_TEST_LIBS ${DPNAV_CORE_LIBS} dpnav_testing dpnav_client)
   if(TARGET dpnav_server_lib)
     list(APPEND DPNAV_TEST_LIBS dpnav_server_lib)
   endif()
   dpnav_add_tests(client)
 endif()
 
-# RenderPath over gRPC and `dpnav --server ADDR render`: they parse the SVG
-# with expat (tests/testing/svg_check.h); the CLI test runs the dpnav binary.
-foreach(t server_render_test cli_render_test)
+# The dpnav CLI's tests, all in tests/cli: they run the dpnav binary (so it is
+# built first); the cli_server/cli_render/cli_bad_input ones also start a real
+# server on loopback, so they need the server and client libraries.
+set(DPNAV_TEST_LIBS ${DPNAV_CORE_LIBS} dpnav_testing nlohmann_json::nlohmann_json EXPAT::EXPAT)
+set(DPNAV_CLI_SERVER_TESTS cli_bad_input_test cli_render_test cli_server_test)
+if(DPNAV_BUILD_SERVER AND TARGET dpnav_client AND TARGET dpnav_server_lib)
+  list(APPEND DPNAV_TEST_LIBS dpnav_client dpnav_server_lib)
+  dpnav_add_tests(cli)
+else()
+  dpnav_add_tests(cli EXCLUDE ${DPNAV_CLI_SERVER_TESTS})
+endif()
+foreach(t cli_test render_command_test ${DPNAV_CLI_SERVER_TESTS})
   if(TARGET ${t})
-    find_package(EXPAT REQUIRED)
-    target_link_libraries(${t} PRIVATE EXPAT::EXPAT)
+    add_dependencies(${t} dpnav)
   endif()
 endforeach()
-if(TARGET cli_render_test)
-  add_dependencies(cli_render_test dpnav)
+
+# RenderPath over gRPC parses the SVG with expat (tests/testing/svg_check.h).
+if(TARGET server_render_test)
+  target_link_libraries(server_render_test PRIVATE EXPAT::EXPAT)
 endif()

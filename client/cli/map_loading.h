@@ -8,9 +8,9 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "core/map.h"
-#include "core/map_io.h"
-#include "core/prepared_map.h"
+#include "core/planning/map.h"
+#include "core/io/map_io.h"
+#include "core/planning/prepared_map.h"
 
 namespace dpnav::cli {
 

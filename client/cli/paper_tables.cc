@@ -16,10 +16,10 @@
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli/map_loading.h"
-#include "core/map_io.h"
-#include "core/planner.h"
-#include "core/prepared_map.h"
-#include "core/scenario.h"
+#include "core/io/map_io.h"
+#include "core/planning/planner.h"
+#include "core/planning/prepared_map.h"
+#include "core/io/scenario.h"
 
 namespace dpnav::cli {
 namespace {

@@ -17,15 +17,15 @@
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli/map_loading.h"
-#include "core/internal/render_plan.h"
-#include "core/internal/render_png.h"
-#include "core/internal/render_thinning.h"
-#include "core/map_io.h"
-#include "core/planner.h"
-#include "core/prepared_map.h"
-#include "core/raster.h"
-#include "core/render.h"
-#include "core/scenario.h"
+#include "core/render/render_plan.h"
+#include "core/render/render_png.h"
+#include "core/render/render_thinning.h"
+#include "core/io/map_io.h"
+#include "core/planning/planner.h"
+#include "core/planning/prepared_map.h"
+#include "core/planning/raster.h"
+#include "core/render/render.h"
+#include "core/io/scenario.h"
 
 namespace dpnav::cli {
 namespace {
@@ -216,11 +216,11 @@ int RunRender(int argc, char** argv) {
   input.title = flags->Get("title").value_or("");
 
   // The thinning image part-way (paper Fig. 3 b, c).
-  std::optional<internal::ThinningSnapshot> snapshot;
+  std::optional<ThinningSnapshot> snapshot;
   if (thinning) {
     auto raster = RasterizeMap(pm.map(), pm.options().raster_resolution);
     if (!raster.ok()) return PrintError(kName, raster.status(), kExitError);
-    auto snap = internal::ThinningAfter(*raster, *thinning);
+    auto snap = ThinningAfter(*raster, *thinning);
     if (!snap.ok()) return PrintError(kName, snap.status(), kExitError);
     snapshot = std::move(*snap);
     std::string label =
@@ -239,9 +239,9 @@ int RunRender(int argc, char** argv) {
   info["skeleton_arcs"] = pm.skeleton().num_arcs();
   if (snapshot) info["thinning_iterations"] = snapshot->iterations;
 
-  internal::PicturePaths paths;
+  PicturePaths paths;
   if (query) {
-    internal::PictureRequest req;
+    PictureRequest req;
     req.start = query->start;
     req.goal = query->goal;
     req.planners = *planners;
@@ -249,7 +249,7 @@ int RunRender(int argc, char** argv) {
     req.dp.cell_size = *cell;
     req.iterations = flags->Has("iterations");
     req.units = options.units;
-    auto planned = internal::PlanPicturePaths(pm, req);
+    auto planned = PlanPicturePaths(pm, req);
     if (!planned.ok()) return PrintError(kName, planned.status(), kExitUsage);
     paths = std::move(*planned);
     input.paths = paths.paths;
@@ -281,7 +281,7 @@ int RunRender(int argc, char** argv) {
   }
   info["svg_bytes"] = svg->size();
   if (png_path) {
-    if (absl::Status s = internal::ConvertSvgFileToPng(*out_path, *png_path); !s.ok()) {
+    if (absl::Status s = ConvertSvgFileToPng(*out_path, *png_path); !s.ok()) {
       return PrintError(kName, s, kExitError);
     }
     info["png"] = *png_path;

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "core/scenario.h"
+#include "core/io/scenario.h"
 #include "dpnav/client.h"
 #include "gtest/gtest.h"
 #include "server/server.h"

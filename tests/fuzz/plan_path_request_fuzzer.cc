@@ -22,8 +22,8 @@
 
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "core/prepared_map.h"
-#include "core/stop_condition.h"
+#include "core/planning/prepared_map.h"
+#include "core/planning/stop_condition.h"
 #include "dpnav/v1/dpnav.pb.h"
 #include "google/protobuf/stubs/logging.h"
 #include "server/map_codec.h"

@@ -20,11 +20,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/collision.h"
-#include "core/map.h"
-#include "core/raster.h"
-#include "core/skeleton_graph.h"
-#include "core/thinning.h"
+#include "core/planning/collision.h"
+#include "core/planning/map.h"
+#include "core/planning/raster.h"
+#include "core/planning/skeleton_graph.h"
+#include "core/planning/thinning.h"
 #include "tests/fuzz/fuzz_check.h"
 
 namespace {

@@ -25,8 +25,8 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
-#include "core/planner.h"
-#include "core/prepared_map.h"
+#include "core/planning/planner.h"
+#include "core/planning/prepared_map.h"
 #include "gtest/gtest.h"
 #include "server/map_codec.h"
 #include "server/status_mapping.h"

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "core/stop_condition.h"
+#include "core/planning/stop_condition.h"
 #include "gtest/gtest.h"
 #include "server/render_handler.h"
 #include "tests/server/server_test_util.h"

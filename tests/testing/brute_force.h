@@ -26,8 +26,8 @@
 #include <random>
 
 #include "absl/status/status.h"
-#include "core/geometry.h"
-#include "core/map.h"
+#include "core/planning/geometry.h"
+#include "core/planning/map.h"
 
 namespace dpnav::testing {
 

@@ -1,0 +1,90 @@
+#include "core/planning/prepared_map.h"
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "core/planning/status_macros.h"
+#include "spdlog/spdlog.h"
+
+namespace dpnav {
+
+absl::StatusOr<std::shared_ptr<const PreparedMap>> PreparedMap::Create(
+    const Map& map, const PrepareOptions& options, const StopCondition& stop) {
+  const absl::Time t0 = absl::Now();
+  DPNAV_RETURN_IF_ERROR(ValidateMap(map));
+  if (!std::isfinite(options.raster_resolution) || options.raster_resolution < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "raster resolution must be finite and >= 0 (got ", options.raster_resolution, ")"));
+  }
+  auto prepared = std::shared_ptr<PreparedMap>(new PreparedMap());
+  prepared->options_ = options;
+  DPNAV_ASSIGN_OR_RETURN(prepared->map_, InflateMap(map, options.robot_radius));
+  prepared->checker_ = MakeCollisionChecker(prepared->map_);
+  DPNAV_ASSIGN_OR_RETURN(Raster raster, RasterizeMap(prepared->map_, options.raster_resolution));
+  if (stop.ShouldStop()) return absl::DeadlineExceededError("map preparation stopped");
+  DPNAV_ASSIGN_OR_RETURN(prepared->skeleton_,
+                         SkeletonGraph::Build(raster, *prepared->checker_, options.skeleton, stop));
+  PrepareStats& s = prepared->stats_;
+  s.raster_width = raster.width;
+  s.raster_height = raster.height;
+  s.skeleton_vertices = prepared->skeleton_.num_vertices();
+  s.skeleton_arcs = prepared->skeleton_.num_arcs();
+  s.prepare_ms = absl::ToDoubleMilliseconds(absl::Now() - t0);
+  size_t map_bytes = 0;
+  if (const auto* w = std::get_if<RectWorld>(&prepared->map_)) {
+    map_bytes = w->obstacles.capacity() * sizeof(Box);
+  } else {
+    map_bytes = std::get<OccupancyGrid>(prepared->map_).blocked.capacity();
+  }
+  s.bytes_held = sizeof(PreparedMap) + map_bytes + prepared->checker_->BytesHeld() +
+                 prepared->skeleton_.BytesHeld();
+  return std::shared_ptr<const PreparedMap>(std::move(prepared));
+}
+
+const VisibilityGraph& PreparedMap::visibility() const {
+  absl::call_once(visibility_once_, [this] {
+    auto graph = VisibilityGraph::Build(map_, *checker_);
+    if (graph.ok()) {
+      visibility_ = std::make_unique<VisibilityGraph>(std::move(graph).value());
+    } else {
+      // Build only fails on resource limits; an empty graph still answers
+      // line-of-sight queries and reports NO_PATH otherwise.
+      spdlog::warn("visibility graph of '{}' not built: {}", MapName(map_),
+                   graph.status().ToString());
+      visibility_ = std::make_unique<VisibilityGraph>();
+    }
+    visibility_ready_.store(true, std::memory_order_release);
+  });
+  return *visibility_;
+}
+
+namespace {
+
+// The visibility graph's node count, or a bound on it: rectangle worlds at
+// most four corners per box; grids the vertices with exactly one blocked
+// cell among their four (the map's outside counts as blocked).
+size_t ConvexCorners(const Map& map) {
+  if (const auto* w = std::get_if<RectWorld>(&map)) return 4 * w->obstacles.size();
+  const OccupancyGrid& g = std::get<OccupancyGrid>(map);
+  size_t count = 0;
+  for (int j = 0; j <= g.height; ++j) {
+    for (int i = 0; i <= g.width; ++i) {
+      const int blocked =
+          g.Blocked(i - 1, j - 1) + g.Blocked(i, j - 1) + g.Blocked(i - 1, j) + g.Blocked(i, j);
+      count += blocked == 1;
+    }
+  }
+  return count;
+}
+
+}  // namespace
+
+const VisibilityGraph* PreparedMap::refinement_visibility() const {
+  absl::call_once(corners_once_, [this] { convex_corners_ = ConvexCorners(map_); });
+  return convex_corners_ <= kRefinementCorners ? &visibility() : nullptr;
+}
+
+bool PreparedMap::visibility_built() const {
+  return visibility_ready_.load(std::memory_order_acquire);
+}
+
+}  // namespace dpnav

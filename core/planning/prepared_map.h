@@ -1,0 +1,76 @@
+// A map made ready for planning: the inflated map, its collision index, the
+// skeleton graph and, built on first use, the visibility graph.
+//
+// Immutable after Create() (the lazy visibility graph is built once under
+// absl::call_once); share it across threads by std::shared_ptr<const>.
+#ifndef DPNAV_CORE_PLANNING_PREPARED_MAP_H_
+#define DPNAV_CORE_PLANNING_PREPARED_MAP_H_
+
+#include <atomic>
+#include <memory>
+
+#include "absl/base/call_once.h"
+#include "absl/status/statusor.h"
+#include "core/planning/collision.h"
+#include "core/planning/map.h"
+#include "core/planning/raster.h"
+#include "core/planning/skeleton_graph.h"
+#include "core/planning/stop_condition.h"
+#include "core/planning/visibility_graph.h"
+
+namespace dpnav {
+
+struct PrepareOptions {
+  double robot_radius = 0;       // World units; the map is inflated by it.
+  double raster_resolution = 0;  // Rectangle worlds; 0 = DefaultRasterResolution.
+  SkeletonOptions skeleton;
+};
+
+struct PrepareStats {
+  int raster_width = 0;
+  int raster_height = 0;
+  size_t skeleton_vertices = 0;
+  size_t skeleton_arcs = 0;
+  double prepare_ms = 0;  // Inflate, rasterise, thin, build the graph.
+  size_t bytes_held = 0;
+};
+
+class PreparedMap {
+ public:
+  static absl::StatusOr<std::shared_ptr<const PreparedMap>> Create(const Map& map,
+                                                                   const PrepareOptions& options,
+                                                                   const StopCondition& stop = {});
+
+  const Map& map() const { return map_; }  // Inflated by the robot radius.
+  const PrepareOptions& options() const { return options_; }
+  const CollisionChecker& checker() const { return *checker_; }
+  const SkeletonGraph& skeleton() const { return skeleton_; }
+  const PrepareStats& stats() const { return stats_; }
+  // Built on first call (thread-safe); later calls return the same graph.
+  const VisibilityGraph& visibility() const;
+  bool visibility_built() const;
+  // The visibility graph for dp_plus's corner search: visibility(), built on
+  // first call, when the map has at most kRefinementCorners convex corners
+  // (counted once, before any build); nullptr for larger maps, whose graph
+  // takes seconds to build (dp_plus then searches the corners per query).
+  static constexpr size_t kRefinementCorners = 8000;
+  const VisibilityGraph* refinement_visibility() const;
+
+ private:
+  PreparedMap() = default;
+
+  Map map_;
+  PrepareOptions options_;
+  std::unique_ptr<CollisionChecker> checker_;
+  SkeletonGraph skeleton_;
+  PrepareStats stats_;
+  mutable absl::once_flag visibility_once_;
+  mutable std::unique_ptr<VisibilityGraph> visibility_;
+  mutable std::atomic<bool> visibility_ready_{false};
+  mutable absl::once_flag corners_once_;
+  mutable size_t convex_corners_ = 0;
+};
+
+}  // namespace dpnav
+
+#endif  // DPNAV_CORE_PLANNING_PREPARED_MAP_H_
