@@ -5,6 +5,7 @@
 # Usage: bash scripts/demo.sh   (after scripts/install-deps.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/compiler-cache.sh
 BUILD=${BUILD_DIR:-build}
 MAP=${MAP:-examples/maps/warehouse.json}
 FROM=${FROM:-1000,1000}

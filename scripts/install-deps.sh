@@ -5,13 +5,15 @@ set -euo pipefail
 
 PACKAGES=(
   # Toolchain
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   # Libraries
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libspdlog-dev libfmt-dev libeigen3-dev libyaml-cpp-dev
   libcivetweb-dev nlohmann-json3-dev libxxhash-dev libssl-dev
   # Tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev openssl libexpat1-dev
+  # Source checks (scripts/check-format.sh)
+  clang-format-14
   # Pictures (SVG to PNG)
   librsvg2-bin
   python3 python3-grpcio python3-grpc-tools python3-yaml

@@ -7,6 +7,7 @@
 # scripts/install-deps.sh). JOBS defaults to 2. See tests/sanitizers/README.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/compiler-cache.sh
 ROOT=$PWD
 WHAT=${1:-all}
 JOBS=${JOBS:-2}

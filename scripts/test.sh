@@ -3,6 +3,7 @@
 # Usage: bash scripts/test.sh   (after scripts/install-deps.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/compiler-cache.sh
 BUILD=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
 

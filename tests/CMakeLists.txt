@@ -101,3 +101,10 @@ endforeach()
 if(TARGET server_render_test)
   target_link_libraries(server_render_test PRIVATE EXPAT::EXPAT)
 endif()
+
+# The layout's walls (docs/ARCHITECTURE.md): private internal/ headers and the
+# direction of dependencies, checked on the sources.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME source_include_walls
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_includes.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(source_include_walls PROPERTIES TIMEOUT 60 LABELS source)
