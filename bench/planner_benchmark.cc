@@ -273,8 +273,10 @@ bool QualityFile(const std::string& name, const std::string& map_path, const std
                 vis_median > 0 ? (std::to_string(median / vis_median).substr(0, 5)).c_str() : "-");
   }
   std::fflush(stdout);
-  std::fprintf(stderr, "%s: prepare %.1f ms, visibility graph %.1f ms\n", name.c_str(),
-               pm.stats().prepare_ms, vis_ms);
+  const PrepareStats st = pm.stats();  // prepare_ms includes the corner graph once built.
+  std::fprintf(stderr,
+               "%s: prepare %.1f ms without the visibility graph, visibility graph %.1f ms\n",
+               name.c_str(), st.prepare_ms - st.corner_graph_ms, vis_ms);
   return true;
 }
 

@@ -1,5 +1,6 @@
 #include "core/map_io.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -304,7 +305,9 @@ std::string RectWorldToJson(const RectWorld& world) {
   return out;
 }
 
-absl::StatusOr<OccupancyGrid> ParseMovingAiMap(absl::string_view text, std::string name) {
+absl::StatusOr<OccupancyGrid> ParseMovingAiMap(absl::string_view text, std::string name,
+                                               int64_t max_cells) {
+  max_cells = std::min(max_cells, kMaxGridCells);
   if (text.size() > kMaxMapInputBytes)
     return TooLarge("MovingAI map", text.size(), kMaxMapInputBytes);
   LineReader lines(text);
@@ -343,9 +346,9 @@ absl::StatusOr<OccupancyGrid> ParseMovingAiMap(absl::string_view text, std::stri
   if (!have_type) return absl::InvalidArgumentError("MovingAI map: missing 'type octile'");
   if (!height || !width) return absl::InvalidArgumentError("MovingAI map: missing height or width");
   if (!have_map) return absl::InvalidArgumentError("MovingAI map: missing the 'map' line");
-  if (*width * *height > kMaxGridCells) {
+  if (*width * *height > max_cells) {
     return absl::ResourceExhaustedError(absl::StrCat("MovingAI map: ", *width, " x ", *height,
-                                                     " cells exceed the limit of ", kMaxGridCells,
+                                                     " cells exceed the limit of ", max_cells,
                                                      " cells"));
   }
   // Every row needs at least width + 1 bytes (but the last may lack '\n').
@@ -396,7 +399,7 @@ absl::StatusOr<OccupancyGrid> ParseRosMap(absl::string_view yaml, absl::string_v
   if (pgm_bytes.size() > kMaxMapInputBytes) {
     return TooLarge("PGM image", pgm_bytes.size(), kMaxMapInputBytes);
   }
-  auto img_or = internal::ParsePgm(pgm_bytes, kMaxGridCells);
+  auto img_or = internal::ParsePgm(pgm_bytes, std::min(options.max_cells, kMaxGridCells));
   if (!img_or.ok()) {
     return absl::Status(img_or.status().code(),
                         absl::StrCat("image '", meta.image, "': ", img_or.status().message()));
@@ -458,7 +461,8 @@ absl::StatusOr<Map> DecodeMap(MapFormat format, absl::string_view data, absl::st
       return Map(std::move(w));
     }
     case MapFormat::kMovingAi: {
-      DPNAV_ASSIGN_OR_RETURN(OccupancyGrid g, ParseMovingAiMap(data, std::move(name)));
+      DPNAV_ASSIGN_OR_RETURN(OccupancyGrid g,
+                             ParseMovingAiMap(data, std::move(name), options.max_cells));
       return Map(std::move(g));
     }
     case MapFormat::kRosYaml: {

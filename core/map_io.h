@@ -44,6 +44,11 @@ struct MapReadOptions {
   // so a YAML cannot make a reader open an arbitrary file. Set for trusted
   // local files whose image lives elsewhere.
   bool allow_any_image_path = false;
+  // Largest grid accepted (at most kMaxGridCells). Checked against the size
+  // a MovingAI header or PGM header declares, before the body is read, so a
+  // reader with a tighter limit (the server's --max-map-cells) refuses an
+  // oversized map without parsing it.
+  int64_t max_cells = kMaxGridCells;
 };
 
 enum class MapFormat {
@@ -68,7 +73,8 @@ std::string RectWorldToJson(const RectWorld& world);
 // `map`, then H rows of W characters; `.` `G` `S` are passable, every other
 // character blocked. CRLF line ends are accepted; short, long or missing rows
 // and extra non-empty lines are errors.
-absl::StatusOr<OccupancyGrid> ParseMovingAiMap(absl::string_view text, std::string name);
+absl::StatusOr<OccupancyGrid> ParseMovingAiMap(absl::string_view text, std::string name,
+                                               int64_t max_cells = kMaxGridCells);
 
 // A ROS map_server map: the YAML text and the bytes of the PGM it names (the
 // YAML's `image` key is required but not opened here). Keys: image,

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -73,22 +75,124 @@ PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpO
   return outcome;
 }
 
-// Candidate goals within `tolerance` of `goal`, nearest first: a polar
-// sampling at a step of half the map's finest feature.
+// How far a goal-tolerance answer may be from the nearest reachable free
+// point: candidates are also tried this far off each exact one (a corner or
+// a point on an edge may itself be blocked or pinched while points next to
+// it are free). A fraction of the map's extent.
+double GoalAccuracy(const PreparedMap& map) {
+  const Box b = MapBounds(map.map());
+  return 1e-6 * std::max(b.Width(), b.Height());
+}
+
+// Candidate goals within `tolerance` of `goal`, nearest first. The nearest
+// point of a reachable region to a point outside it lies on the region's
+// boundary, which is made of pieces of obstacle edges and of the map's
+// border; on a piece of an edge it is the goal's projection or an end of the
+// piece (a corner, or where two edges cross). So the exact candidates are:
+// the goal, its projections onto every edge near it, every corner and every
+// crossing of a horizontal with a vertical edge near it; each also nudged by
+// GoalAccuracy() in the eight directions. Only free points are returned.
 std::vector<Vec2> GoalCandidates(const PreparedMap& map, const Vec2& goal, double tolerance) {
-  const double step = std::max(map.stats().raster_width > 0
-                                   ? MapBounds(map.map()).Width() / map.stats().raster_width / 2
-                                   : tolerance / 8,
-                               tolerance / 64);
-  std::vector<Vec2> out;
-  for (double r = step; r <= tolerance + 1e-12; r += step) {
-    const int n = std::clamp(static_cast<int>(2 * M_PI * r / step), 8, 256);
-    for (int k = 0; k < n; ++k) {
-      const double a = 2 * M_PI * k / n;
-      Vec2 p = goal + r * Vec2(std::cos(a), std::sin(a));
-      if (map.checker().PointFree(p)) out.push_back(p);
+  struct Edge {
+    Vec2 a, b;  // Axis-aligned.
+  };
+  const CollisionChecker& checker = map.checker();
+  const Box bounds = MapBounds(map.map());
+  std::vector<Edge> horizontal, vertical;
+  std::vector<Vec2> base = {goal};
+  auto add_box = [&](const Box& b) {
+    horizontal.push_back({b.min, Vec2(b.max.x(), b.min.y())});
+    horizontal.push_back({Vec2(b.min.x(), b.max.y()), b.max});
+    vertical.push_back({b.min, Vec2(b.min.x(), b.max.y())});
+    vertical.push_back({Vec2(b.max.x(), b.min.y()), b.max});
+    for (const Vec2& c : {b.min, b.max, Vec2(b.min.x(), b.max.y()), Vec2(b.max.x(), b.min.y())}) {
+      base.push_back(c);
     }
-    if (out.size() > 2048) break;
+  };
+  auto near = [&](const Box& b) {
+    const Vec2 q = goal.cwiseMax(b.min).cwiseMin(b.max);
+    return (q - goal).norm() <= tolerance;
+  };
+  add_box(bounds);  // The border.
+  // Edges near the goal, at most this many boxes (a huge tolerance on a big
+  // map is answered from the nearest ones).
+  constexpr size_t kMaxBoxes = 1 << 16;
+  if (const auto* w = std::get_if<RectWorld>(&map.map())) {
+    std::vector<std::pair<double, size_t>> boxes;
+    for (size_t k = 0; k < w->obstacles.size(); ++k) {
+      const Box& b = w->obstacles[k];
+      const double d = (goal.cwiseMax(b.min).cwiseMin(b.max) - goal).norm();
+      if (d <= tolerance) boxes.emplace_back(d, k);
+    }
+    std::sort(boxes.begin(), boxes.end());
+    if (boxes.size() > kMaxBoxes) boxes.resize(kMaxBoxes);
+    for (const auto& [d, k] : boxes) add_box(w->obstacles[k]);
+  } else {
+    const OccupancyGrid& g = std::get<OccupancyGrid>(map.map());
+    const double r = g.resolution;
+    // The cells within the tolerance's square, clamped in double first (a
+    // huge tolerance must not overflow the cast).
+    auto cell = [r](double v, int n) {
+      return static_cast<int>(std::clamp(std::floor(v / r), 0.0, static_cast<double>(n - 1)));
+    };
+    const int i0 = cell(goal.x() - tolerance - g.origin.x(), g.width);
+    const int j0 = cell(goal.y() - tolerance - g.origin.y(), g.height);
+    const int i1 = cell(goal.x() + tolerance - g.origin.x(), g.width);
+    const int j1 = cell(goal.y() + tolerance - g.origin.y(), g.height);
+    size_t boxes = 0;
+    for (int j = j0; j <= j1 && boxes < kMaxBoxes; ++j) {
+      for (int i = i0; i <= i1 && boxes < kMaxBoxes; ++i) {
+        if (!g.Blocked(i, j)) continue;
+        const Box b{g.origin + Vec2(i * r, j * r), g.origin + Vec2((i + 1) * r, (j + 1) * r)};
+        if (!near(b)) continue;
+        add_box(b);
+        ++boxes;
+      }
+    }
+  }
+  for (const Edge& e : horizontal) {
+    base.push_back(Vec2(
+        std::clamp(goal.x(), std::min(e.a.x(), e.b.x()), std::max(e.a.x(), e.b.x())), e.a.y()));
+  }
+  for (const Edge& e : vertical) {
+    base.push_back(Vec2(
+        e.a.x(), std::clamp(goal.y(), std::min(e.a.y(), e.b.y()), std::max(e.a.y(), e.b.y()))));
+  }
+  // Crossings: rectangle worlds only (a grid's edges meet at its corners).
+  constexpr size_t kMaxCrossingPairs = size_t{1} << 24;
+  if (std::holds_alternative<RectWorld>(map.map()) &&
+      horizontal.size() * vertical.size() <= kMaxCrossingPairs) {
+    for (const Edge& h : horizontal) {
+      for (const Edge& v : vertical) {
+        const double x = v.a.x(), y = h.a.y();
+        if (x >= std::min(h.a.x(), h.b.x()) && x <= std::max(h.a.x(), h.b.x()) &&
+            y >= std::min(v.a.y(), v.b.y()) && y <= std::max(v.a.y(), v.b.y())) {
+          base.emplace_back(x, y);
+        }
+      }
+    }
+  }
+  const double delta = GoalAccuracy(map);
+  const double diag = delta / std::sqrt(2.0);
+  const Vec2 nudges[] = {Vec2(0, 0),        Vec2(delta, 0),    Vec2(-delta, 0),
+                         Vec2(0, delta),    Vec2(0, -delta),   Vec2(diag, diag),
+                         Vec2(diag, -diag), Vec2(-diag, diag), Vec2(-diag, -diag)};
+  std::vector<std::pair<double, Vec2>> scored;
+  for (const Vec2& b : base) {
+    for (const Vec2& n : nudges) {
+      const Vec2 p = b + n;
+      const double d = (p - goal).norm();
+      if (d <= tolerance && checker.Inside(p) && checker.PointFree(p)) scored.emplace_back(d, p);
+    }
+  }
+  std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) {
+    return std::make_tuple(a.first, a.second.x(), a.second.y()) <
+           std::make_tuple(b.first, b.second.x(), b.second.y());
+  });
+  std::vector<Vec2> out;
+  out.reserve(scored.size());
+  for (const auto& [d, p] : scored) {
+    if (out.empty() || out.back() != p) out.push_back(p);
   }
   return out;
 }
@@ -101,6 +205,12 @@ absl::StatusOr<DpOptions> ResolveDpOptions(const PreparedMap& map, PlannerKind p
   if (o.window < 0 || o.window > kMaxWindow) {
     return absl::InvalidArgumentError(
         absl::StrCat("window must be between 1 and ", kMaxWindow, " (got ", o.window, ")"));
+  }
+  // The W x W grid is centred on each via point, so W is odd (an even W
+  // would silently be W + 1).
+  if (o.window % 2 == 0 && o.window != 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "window must be odd: the W x W grid is centred on the via point (got ", o.window, ")"));
   }
   if (!std::isfinite(o.cell_size) || o.cell_size < 0) {
     return absl::InvalidArgumentError(
@@ -177,17 +287,40 @@ PlanResult Plan(const PreparedMap& map, const PlanRequest& req, const StopCondit
     outcome = RunPlanner(map, req, dp, req.goal, stop, &result);
   }
   if (outcome == PlanOutcome::kNoPath && tol > 0) {
-    // Nearest reachable free point within the tolerance.
+    // The nearest reachable free point within the tolerance: candidates
+    // nearest first (GoalCandidates); a candidate that sees one already found
+    // unreachable is in its component and skipped unplanned. Reachability is
+    // probed with the skeleton planner, the chosen goal planned with the
+    // requested one.
+    std::vector<Vec2> unreachable;
+    if (goal_free) unreachable.push_back(req.goal);
+    constexpr size_t kMaxRepresentatives = 64;
+    PlanRequest probe = req;
+    probe.planner = PlannerKind::kSkeleton;
     for (const Vec2& g : GoalCandidates(map, req.goal, tol)) {
       if (StopReason why = stop.Check(); why != StopReason::kNone) {
         outcome = FromStop(why);
         break;
       }
+      bool same_as_unreachable = false;
+      const size_t first =
+          unreachable.size() > kMaxRepresentatives ? unreachable.size() - kMaxRepresentatives : 0;
+      for (size_t k = first; k < unreachable.size() && !same_as_unreachable; ++k) {
+        same_as_unreachable = checker.SegmentFree(g, unreachable[k]);
+      }
+      if (same_as_unreachable) continue;
       PlanResult attempt;
       attempt.counters = result.counters;
-      PlanOutcome o = RunPlanner(map, req, dp, g, stop, &attempt);
+      PlanOutcome o = RunPlanner(map, probe, dp, g, stop, &attempt);
+      if (o == PlanOutcome::kOk && req.planner != PlannerKind::kSkeleton) {
+        PlanResult planned;
+        planned.counters = attempt.counters;
+        o = RunPlanner(map, req, dp, g, stop, &planned);
+        attempt = std::move(planned);
+      }
       if (o == PlanOutcome::kNoPath) {
         result.counters = attempt.counters;
+        unreachable.push_back(g);
         continue;
       }
       result = std::move(attempt);

@@ -16,14 +16,19 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> PreparedMap::Create(
         "raster resolution must be finite and >= 0 (got ", options.raster_resolution, ")"));
   }
   auto prepared = std::shared_ptr<PreparedMap>(new PreparedMap());
+  PrepareStats& s = prepared->stats_;
   prepared->options_ = options;
   DPNAV_ASSIGN_OR_RETURN(prepared->map_, InflateMap(map, options.robot_radius));
   prepared->checker_ = MakeCollisionChecker(prepared->map_);
+  const absl::Time t_raster = absl::Now();
+  s.inflate_ms = absl::ToDoubleMilliseconds(t_raster - t0);
   DPNAV_ASSIGN_OR_RETURN(Raster raster, RasterizeMap(prepared->map_, options.raster_resolution));
   if (stop.ShouldStop()) return absl::DeadlineExceededError("map preparation stopped");
+  const absl::Time t_skeleton = absl::Now();
+  s.raster_ms = absl::ToDoubleMilliseconds(t_skeleton - t_raster);
   DPNAV_ASSIGN_OR_RETURN(prepared->skeleton_,
                          SkeletonGraph::Build(raster, *prepared->checker_, options.skeleton, stop));
-  PrepareStats& s = prepared->stats_;
+  s.skeleton_ms = absl::ToDoubleMilliseconds(absl::Now() - t_skeleton);
   s.raster_width = raster.width;
   s.raster_height = raster.height;
   s.skeleton_vertices = prepared->skeleton_.num_vertices();
@@ -40,8 +45,20 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> PreparedMap::Create(
   return std::shared_ptr<const PreparedMap>(std::move(prepared));
 }
 
+PrepareStats PreparedMap::stats() const {
+  PrepareStats s = stats_;
+  if (visibility_built()) {
+    s.corner_graph_ms = visibility_ms_;
+    s.corner_graph_bytes = visibility_->BytesHeld();
+    s.prepare_ms += s.corner_graph_ms;
+    s.bytes_held += s.corner_graph_bytes;
+  }
+  return s;
+}
+
 const VisibilityGraph& PreparedMap::visibility() const {
   absl::call_once(visibility_once_, [this] {
+    const absl::Time t0 = absl::Now();
     auto graph = VisibilityGraph::Build(map_, *checker_);
     if (graph.ok()) {
       visibility_ = std::make_unique<VisibilityGraph>(std::move(graph).value());
@@ -52,6 +69,7 @@ const VisibilityGraph& PreparedMap::visibility() const {
                    graph.status().ToString());
       visibility_ = std::make_unique<VisibilityGraph>();
     }
+    visibility_ms_ = absl::ToDoubleMilliseconds(absl::Now() - t0);
     visibility_ready_.store(true, std::memory_order_release);
   });
   return *visibility_;

@@ -31,8 +31,19 @@ struct PrepareStats {
   int raster_height = 0;
   size_t skeleton_vertices = 0;
   size_t skeleton_arcs = 0;
-  double prepare_ms = 0;  // Inflate, rasterise, thin, build the graph.
-  size_t bytes_held = 0;
+  // Wall time of everything the preparation builds for the planners: the
+  // sum of the parts below (and the checks between them). Includes the
+  // corner (visibility) graph once it is built.
+  double prepare_ms = 0;
+  size_t bytes_held = 0;  // Likewise, the corner graph included once built.
+  // The parts of prepare_ms: checking and inflating the map by the robot
+  // radius (with its collision checker), rasterising, thinning and building
+  // the skeleton graph, and the corner graph (0 until built).
+  double inflate_ms = 0;
+  double raster_ms = 0;
+  double skeleton_ms = 0;
+  double corner_graph_ms = 0;
+  size_t corner_graph_bytes = 0;  // The corner graph's part of bytes_held.
 };
 
 class PreparedMap {
@@ -45,7 +56,9 @@ class PreparedMap {
   const PrepareOptions& options() const { return options_; }
   const CollisionChecker& checker() const { return *checker_; }
   const SkeletonGraph& skeleton() const { return skeleton_; }
-  const PrepareStats& stats() const { return stats_; }
+  // The preparation's figures; the corner graph's part appears once it is
+  // built (visibility(), refinement_visibility()).
+  PrepareStats stats() const;
   // Built on first call (thread-safe); later calls return the same graph.
   const VisibilityGraph& visibility() const;
   bool visibility_built() const;
@@ -67,6 +80,7 @@ class PreparedMap {
   mutable absl::once_flag visibility_once_;
   mutable std::unique_ptr<VisibilityGraph> visibility_;
   mutable std::atomic<bool> visibility_ready_{false};
+  mutable double visibility_ms_ = 0;  // Written before visibility_ready_.
   mutable absl::once_flag corners_once_;
   mutable size_t convex_corners_ = 0;
 };

@@ -113,19 +113,28 @@ int RunPlanBatch(int argc, char** argv) {
     if (!resolved.ok()) return PrintError(kName, resolved.status(), kExitUsage);
   }
 
-  const PrepareStats& st = pm.stats();
+  // The corner graph the planner uses is built here, as the server builds
+  // it at registration, not inside the first query: time_us is the query
+  // alone and prepare_ms the whole preparation.
+  if (*planner == PlannerKind::kVisibility) {
+    (void)pm.visibility();
+  } else if (*planner == PlannerKind::kDpPlus) {
+    (void)pm.refinement_visibility();
+  }
+  const PrepareStats st = pm.stats();
   nlohmann::ordered_json info;
   info["map"] = MapName(*map);
   info["prepare_ms"] = st.prepare_ms;
+  info["parts_ms"] = {{"inflate", st.inflate_ms},
+                      {"raster", st.raster_ms},
+                      {"skeleton", st.skeleton_ms},
+                      {"corner_graph", st.corner_graph_ms}};
+  info["bytes_held"] = st.bytes_held;
+  info["corner_graph_bytes"] = st.corner_graph_bytes;
   info["raster"] = {st.raster_width, st.raster_height};
   info["skeleton_vertices"] = st.skeleton_vertices;
   info["skeleton_arcs"] = st.skeleton_arcs;
-  if (*planner == PlannerKind::kVisibility) {
-    // Built here, not inside the first query, so time_us is the query alone.
-    const absl::Time t0 = absl::Now();
-    (void)pm.visibility();
-    info["visibility_ms"] = absl::ToDoubleMilliseconds(absl::Now() - t0);
-  }
+  if (*planner == PlannerKind::kVisibility) info["visibility_ms"] = st.corner_graph_ms;
   WriteJsonLine(stderr, info);
   std::fflush(stderr);
 
