@@ -148,8 +148,8 @@ TEST(GoalTolerance, MatchesTheBruteForceOracleOnRandomGrids) {
       if (std::abs(oracle.distance - tol) < 1e-3) continue;  // Too close to call.
       const PlanResult r = PlanWithTolerance(**map, start, goal, tol);
       SCOPED_TRACE(::testing::Message() << "round " << round << " start (" << start.x() << ", "
-                                      << start.y() << ") goal (" << goal.x() << ", " << goal.y()
-                                      << ") tolerance " << tol << " oracle " << oracle.distance);
+                                        << start.y() << ") goal (" << goal.x() << ", " << goal.y()
+                                        << ") tolerance " << tol << " oracle " << oracle.distance);
       if (oracle.distance > tol) {
         EXPECT_NE(r.outcome, PlanOutcome::kOk) << r.message;
         ++refused;
