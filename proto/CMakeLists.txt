@@ -2,7 +2,8 @@
 set(DPNAV_PROTOS
   ${CMAKE_CURRENT_SOURCE_DIR}/dpnav/v1/dpnav.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/dpnav/v1/record.proto
-  ${CMAKE_CURRENT_SOURCE_DIR}/grpc/health/v1/health.proto)
+  ${CMAKE_CURRENT_SOURCE_DIR}/grpc/health/v1/health.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/grpc/reflection/v1/reflection.proto)
 set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${GEN_DIR})
 
@@ -32,9 +33,10 @@ add_library(dpnav::proto ALIAS dpnav_proto)
 if(DPNAV_BUILD_SERVER)
   # gRPC stubs: dpnav.v1.PathPlanner and the standard grpc.health.v1.Health
   # (the server answers health with gRPC's default service; the stubs are for
-  # clients and tests).
+  # clients and tests), and grpc.reflection.v1 (served by server/
+  # reflection_v1.cc beside gRPC's own v1alpha).
   set(GRPC_SRCS)
-  foreach(rel dpnav/v1/dpnav grpc/health/v1/health)
+  foreach(rel dpnav/v1/dpnav grpc/health/v1/health grpc/reflection/v1/reflection)
     set(grpc_cc ${GEN_DIR}/${rel}.grpc.pb.cc)
     set(grpc_h ${GEN_DIR}/${rel}.grpc.pb.h)
     add_custom_command(

@@ -24,9 +24,11 @@ add_library(dpnav_server_lib STATIC
   planner_service.cc
   render_handler.cc
   request_recorder.cc
+  reflection_v1.cc
   request_validation.cc
   server.cc
   status_mapping.cc
+  untrusted_text.cc
   worker_pool.cc)
 target_include_directories(dpnav_server_lib PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -1,6 +1,7 @@
-// The optional bearer token (`--auth-token`) that mutating RPCs
-// (RegisterMap, DeleteMap) must carry as `authorization: Bearer <token>`
-// metadata. Read-only and planning RPCs do not need it.
+// The optional bearer token (`--auth-token`) that RPCs carry as
+// `authorization: Bearer <token>` metadata. The mutating RPCs (RegisterMap,
+// DeleteMap) always need it when it is set; the others too with
+// `--auth-all-rpcs` (PlannerService::Admit decides which).
 //
 // Immutable after construction: thread-safe.
 #ifndef DPNAV_SERVER_BEARER_AUTH_H_

@@ -70,7 +70,11 @@ ABSL_FLAG(int64_t, max_map_cells, int64_t{1} << 24,
           "largest grid (cells), and largest raster a rectangle world may ask for");
 ABSL_FLAG(int, max_path_points, 100000, "most points in one ValidatePath call");
 ABSL_FLAG(std::string, auth_token, "",
-          "when set, RegisterMap and DeleteMap need 'authorization: Bearer <token>' metadata");
+          "when set, RegisterMap and DeleteMap (every PathPlanner RPC with --auth-all-rpcs) need "
+          "'authorization: Bearer <token>' metadata");
+ABSL_FLAG(bool, auth_all_rpcs, false,
+          "with --auth-token: every PathPlanner RPC needs the token, not only RegisterMap and "
+          "DeleteMap (health checks and reflection stay open)");
 ABSL_FLAG(std::string, tls_cert, "", "PEM server certificate (chain); enables TLS");
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
 ABSL_FLAG(std::string, tls_client_ca, "",
@@ -207,6 +211,7 @@ int main(int argc, char** argv) {
   o.max_map_cells = absl::GetFlag(FLAGS_max_map_cells);
   o.max_path_points = static_cast<size_t>(std::max(2, absl::GetFlag(FLAGS_max_path_points)));
   o.auth_token = absl::GetFlag(FLAGS_auth_token);
+  o.auth_all_rpcs = absl::GetFlag(FLAGS_auth_all_rpcs);
   o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
   o.tls_key = absl::GetFlag(FLAGS_tls_key);
   o.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);

@@ -74,7 +74,7 @@ absl::StatusOr<Map> FromGrid(const v1::OccupancyGrid& in, const std::string& nam
 }
 
 absl::StatusOr<Map> FromEncoded(const v1::EncodedMap& in, const std::string& name,
-                                const MapOptions& options) {
+                                const MapOptions& options, int64_t max_cells) {
   MapFormat format;
   switch (in.format()) {
     case v1::EncodedMap::FORMAT_MOVINGAI:
@@ -94,6 +94,7 @@ absl::StatusOr<Map> FromEncoded(const v1::EncodedMap& in, const std::string& nam
   if (in.data().empty()) return absl::InvalidArgumentError("encoded map: data is empty");
   MapReadOptions read;
   read.unknown_is_free = options.unknown_is_free;
+  read.max_cells = max_cells;  // Against the header's declared size, before the body.
   return DecodeMap(format, in.data(), in.image(), read, name);
 }
 
@@ -259,6 +260,34 @@ bool IsWellFormedMapId(absl::string_view id) {
   return true;
 }
 
+SourceKind DefaultSourceKind(const Map& map) {
+  return std::holds_alternative<RectWorld>(map) ? SourceKind::kRectWorld
+                                                : SourceKind::kOccupancyGrid;
+}
+
+bool SourceKindFits(uint8_t kind, const Map& map) {
+  if (std::holds_alternative<RectWorld>(map)) {
+    return kind == static_cast<uint8_t>(SourceKind::kRectWorld);
+  }
+  return kind == static_cast<uint8_t>(SourceKind::kOccupancyGrid) ||
+         kind == static_cast<uint8_t>(SourceKind::kMovingAi) ||
+         kind == static_cast<uint8_t>(SourceKind::kRos);
+}
+
+v1::MapKind ToProtoMapKind(SourceKind kind) {
+  switch (kind) {
+    case SourceKind::kRectWorld:
+      return v1::MAP_KIND_RECT_WORLD;
+    case SourceKind::kOccupancyGrid:
+      return v1::MAP_KIND_OCCUPANCY_GRID;
+    case SourceKind::kMovingAi:
+      return v1::MAP_KIND_MOVINGAI;
+    case SourceKind::kRos:
+      return v1::MAP_KIND_ROS;
+  }
+  return v1::MAP_KIND_UNSPECIFIED;
+}
+
 absl::string_view MapKindName(const Map& map) {
   return std::holds_alternative<RectWorld>(map) ? "rect_world" : "grid";
 }
@@ -285,7 +314,7 @@ absl::StatusOr<CanonicalMap> DecodeRegistration(const v1::Map& in,
       break;
     }
     case v1::Map::kEncoded: {
-      DPNAV_ASSIGN_OR_RETURN(map, FromEncoded(in.encoded(), in.name(), options));
+      DPNAV_ASSIGN_OR_RETURN(map, FromEncoded(in.encoded(), in.name(), options, limits.max_cells));
       break;
     }
     default:
@@ -305,11 +334,17 @@ absl::StatusOr<CanonicalMap> DecodeRegistration(const v1::Map& in,
                        cells, " raster cells, over the server's limit of ", limits.max_cells));
     }
   }
+  SourceKind source = DefaultSourceKind(map);
+  if (in.kind_case() == v1::Map::kEncoded) {
+    if (in.encoded().format() == v1::EncodedMap::FORMAT_MOVINGAI) source = SourceKind::kMovingAi;
+    if (in.encoded().format() == v1::EncodedMap::FORMAT_ROS_YAML) source = SourceKind::kRos;
+  }
   Canonicalize(&map);
   // Grids are taken cell for cell: the raster resolution does not apply, so
   // it must not split one grid into several ids.
   if (std::holds_alternative<OccupancyGrid>(map)) options.raster_resolution = 0;
   CanonicalMap out;
+  out.source = source;
   out.options = options;
   out.canonical_bytes = EncodeCanonicalMap(map);
   out.id = ComputeMapId(out.canonical_bytes, options);

@@ -33,9 +33,26 @@ struct MapOptions {
   bool unknown_is_free = false;  // Only affects decoding ROS maps.
 };
 
+// What a map was registered from: tells a client which way its axes point
+// (dpnav.v1.MapKind). A label like the name: not part of the id, so the first
+// registration of a map decides it.
+enum class SourceKind : uint8_t {
+  kRectWorld = 1,      // RectWorld message or rectangle-world JSON.
+  kOccupancyGrid = 2,  // Raw OccupancyGrid message.
+  kMovingAi = 3,       // MovingAI `.map` (y = file row, down the file).
+  kRos = 4,            // ROS YAML + PGM (first image row = highest y).
+};
+
+// The kind a map has when nothing says more: kRectWorld or kOccupancyGrid.
+SourceKind DefaultSourceKind(const Map& map);
+// False for values that are not a SourceKind or do not fit the map's type.
+bool SourceKindFits(uint8_t kind, const Map& map);
+v1::MapKind ToProtoMapKind(SourceKind kind);
+
 // What a registration decodes to.
 struct CanonicalMap {
   std::string id;
+  SourceKind source = SourceKind::kRectWorld;
   MapOptions options;
   std::shared_ptr<const Map> map;  // Canonical, not inflated; its name set.
   std::string canonical_bytes;     // EncodeCanonicalMap(*map).
@@ -69,7 +86,7 @@ std::string ComputeMapId(absl::string_view canonical_bytes, const MapOptions& op
 // "m_" followed by 32 lowercase hex digits.
 bool IsWellFormedMapId(absl::string_view id);
 
-// "rect_world" or "grid".
+// "rect_world" or "grid" (MapInfo.kind, deprecated for map_kind).
 absl::string_view MapKindName(const Map& map);
 
 // Core preparation options for the map registered with `options`, planned

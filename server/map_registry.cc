@@ -5,16 +5,14 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "server/untrusted_text.h"
 #include "spdlog/spdlog.h"
 
 namespace dpnav::server {
 namespace {
 
-size_t PreparedBytes(const PreparedMap& p) {
-  size_t bytes = p.stats().bytes_held;
-  if (p.visibility_built()) bytes += p.visibility().BytesHeld();
-  return bytes;
-}
+// The corner graph included once built (PrepareStats::bytes_held).
+size_t PreparedBytes(const PreparedMap& p) { return p.stats().bytes_held; }
 
 // Builds, before the map is cached, the visibility graph dp_plus (the default
 // planner) refines with, so its one-off cost (up to ~0.7 s on a 256x256 city
@@ -62,6 +60,7 @@ StopCondition MapRegistry::PrepareStop() const {
 std::shared_ptr<MapRegistry::Entry> MapRegistry::EntryFromStored(StoredMap stored) {
   auto entry = std::make_shared<Entry>();
   entry->id = std::move(stored.id);
+  entry->source = stored.source;
   entry->options = stored.options;
   entry->map = std::move(stored.map);
   entry->stats = stored.stats;
@@ -79,7 +78,7 @@ MapRegistry::LoadReport MapRegistry::LoadStore() {
   for (const std::string& id : options_.store->ListIds()) {
     auto stored = options_.store->Get(id);
     if (!stored.ok()) {
-      spdlog::error("map store: skipping {}: {}", id, std::string(stored.status().message()));
+      spdlog::error("map store: skipping {}: {}", id, EscapeUntrusted(stored.status().message()));
       ++report.skipped;
       continue;
     }
@@ -112,7 +111,7 @@ absl::StatusOr<std::shared_ptr<MapRegistry::Entry>> MapRegistry::FindOrLoad(
     if (!stored.ok()) {
       if (!absl::IsNotFound(stored.status())) {
         spdlog::error("map store: cannot load {}: {}", std::string(id),
-                      std::string(stored.status().message()));
+                      EscapeUntrusted(stored.status().message()));
       }
       return NotFound(id);
     }
@@ -168,6 +167,7 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> MapRegistry::Acquire(
     slot.inflight.reset();
     if (result.ok()) {
       ++preparations_;
+      CountPreparationLocked((*result)->stats());
       auto it = index_.find(entry->id);
       // A map deleted meanwhile is planned on this once but not cached.
       if (it != index_.end() && it->second == entry) {
@@ -177,7 +177,7 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> MapRegistry::Acquire(
     } else {
       ++preparation_failures_;
       spdlog::warn("preparing map {} (radius {}) failed: {}", entry->id, radius,
-                   result.status().ToString());
+                   EscapeUntrusted(result.status().ToString()));
     }
   }
   prep->result = result;
@@ -224,11 +224,19 @@ void MapRegistry::EraseLocked(absl::string_view id) {
   index_.erase(it);
 }
 
+void MapRegistry::CountPreparationLocked(const PrepareStats& s) {
+  prepared_time_.inflate_ms += s.inflate_ms;
+  prepared_time_.raster_ms += s.raster_ms;
+  prepared_time_.skeleton_ms += s.skeleton_ms;
+  prepared_time_.corner_graph_ms += s.corner_graph_ms;
+}
+
 MapSummary MapRegistry::SummaryLocked(const Entry& entry) const {
   MapSummary s;
   s.id = entry.id;
   s.name = MapName(*entry.map);
   s.kind = std::string(MapKindName(*entry.map));
+  s.source = entry.source;
   s.bounds = MapBounds(*entry.map);
   s.options = entry.options;
   s.stats = entry.stats;
@@ -250,7 +258,7 @@ absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool
       return SummaryLocked(*IndexLocked(std::move(entry)));
     }
     spdlog::error("map store: replacing unreadable {}: {}", map.id,
-                  std::string(stored.status().message()));
+                  EscapeUntrusted(stored.status().message()));
   }
   auto prepared = PreparedMap::Create(
       *map.map, ToPrepareOptions(map.options, map.options.robot_radius), PrepareStop());
@@ -262,6 +270,7 @@ absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool
   WarmForPlanning(**prepared);
   StoredMap stored;
   stored.id = map.id;
+  stored.source = map.source;
   stored.options = map.options;
   stored.map = map.map;
   stored.stats = (*prepared)->stats();
@@ -273,6 +282,7 @@ absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool
   auto entry = EntryFromStored(std::move(stored));
   absl::MutexLock lock(&mu_);
   ++preparations_;
+  CountPreparationLocked(entry->stats);
   std::shared_ptr<Entry> indexed = IndexLocked(entry);
   if (indexed != entry) *already = true;  // A concurrent store load won.
   AdmitLocked(indexed.get(), RadiusKey(map.options.robot_radius), *std::move(prepared));
@@ -394,6 +404,10 @@ RegistryStats MapRegistry::Stats() const {
   s.misses = misses_;
   s.evictions = evictions_;
   s.preparations = preparations_;
+  s.inflate_seconds = prepared_time_.inflate_ms * 1e-3;
+  s.raster_seconds = prepared_time_.raster_ms * 1e-3;
+  s.skeleton_seconds = prepared_time_.skeleton_ms * 1e-3;
+  s.corner_graph_seconds = prepared_time_.corner_graph_ms * 1e-3;
   s.preparation_failures = preparation_failures_;
   s.store_loads = store_loads_;
   return s;

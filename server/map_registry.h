@@ -41,6 +41,7 @@ struct MapSummary {
   std::string id;
   std::string name;
   std::string kind;  // "rect_world" or "grid".
+  SourceKind source = SourceKind::kRectWorld;
   Box bounds;
   MapOptions options;
   PrepareStats stats;   // Of the registered radius (from the store until prepared here).
@@ -56,6 +57,11 @@ struct RegistryStats {
   uint64_t misses = 0;
   uint64_t evictions = 0;
   uint64_t preparations = 0;
+  // Wall time of the successful preparations, by part (PrepareStats).
+  double inflate_seconds = 0;
+  double raster_seconds = 0;
+  double skeleton_seconds = 0;
+  double corner_graph_seconds = 0;
   uint64_t preparation_failures = 0;
   uint64_t store_loads = 0;
 };
@@ -128,6 +134,7 @@ class MapRegistry {
   };
   struct Entry {
     std::string id;
+    SourceKind source = SourceKind::kRectWorld;
     MapOptions options;
     std::shared_ptr<const Map> map;
     PrepareStats stats;
@@ -163,6 +170,8 @@ class MapRegistry {
   uint64_t misses_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t evictions_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t preparations_ ABSL_GUARDED_BY(mu_) = 0;
+  PrepareStats prepared_time_ ABSL_GUARDED_BY(mu_);  // Sums of the *_ms parts.
+  void CountPreparationLocked(const PrepareStats& s) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   uint64_t preparation_failures_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t store_loads_ ABSL_GUARDED_BY(mu_) = 0;
 };

@@ -23,6 +23,11 @@ namespace {
 
 constexpr absl::string_view kFileMagic = "DPNAVMS1";
 constexpr uint32_t kFileVersion = 1;
+// Header flags. Files written before flags were defined have none.
+// kFlagExtended: the payload ends with the source kind and the preparation's
+// parts (PrepareStats' *_ms and corner_graph_bytes).
+constexpr uint32_t kFlagExtended = 1;
+constexpr uint32_t kKnownFlags = kFlagExtended;
 constexpr absl::string_view kSuffix = ".dpmap";
 // Largest store file read (a maximal grid is well below this).
 constexpr uint64_t kMaxFileBytes = uint64_t{1} << 30;
@@ -78,6 +83,14 @@ bool GetStats(ByteReader* r, PrepareStats* s) {
   return ok;
 }
 
+bool GetExtension(ByteReader* r, uint8_t* source, PrepareStats* s) {
+  uint64_t corner_bytes = 0;
+  const bool ok = r->U8(source) && r->F64(&s->inflate_ms) && r->F64(&s->raster_ms) &&
+                  r->F64(&s->skeleton_ms) && r->F64(&s->corner_graph_ms) && r->U64(&corner_bytes);
+  s->corner_graph_bytes = corner_bytes;
+  return ok;
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<MapStore>> MapStore::Open(const std::string& dir) {
@@ -119,10 +132,16 @@ std::string MapStore::EncodeFile(const StoredMap& m) {
   PutStats(&p, m.stats);
   p.U64(static_cast<uint64_t>(m.registered_unix_ms));
   p.Bytes(EncodeCanonicalMap(*m.map));
+  p.U8(static_cast<uint8_t>(m.source));
+  p.F64(m.stats.inflate_ms);
+  p.F64(m.stats.raster_ms);
+  p.F64(m.stats.skeleton_ms);
+  p.F64(m.stats.corner_graph_ms);
+  p.U64(m.stats.corner_graph_bytes);
   ByteWriter f;
   f.Raw(kFileMagic);
   f.U32(kFileVersion);
-  f.U32(0);
+  f.U32(kFlagExtended);
   f.U64(p.data().size());
   f.Raw(Sha256(p.data()));
   f.Raw(p.data());
@@ -140,6 +159,11 @@ absl::StatusOr<StoredMap> MapStore::DecodeFile(absl::string_view bytes) {
   if (!h.U32(&version) || version != kFileVersion || !h.U32(&flags)) {
     return absl::DataLossError(absl::StrCat("unsupported map file version ", version));
   }
+  // The checksum covers the payload only; every header field is checked
+  // instead, so a bit set that no writer sets is damage.
+  if ((flags & ~kKnownFlags) != 0) {
+    return absl::DataLossError(absl::StrCat("unknown header flags 0x", absl::Hex(flags)));
+  }
   if (!h.U64(&length) || !h.Raw(32, &checksum)) return absl::DataLossError("truncated header");
   if (length != h.remaining()) {
     return absl::DataLossError(absl::StrCat("torn file: header says ", length,
@@ -152,15 +176,24 @@ absl::StatusOr<StoredMap> MapStore::DecodeFile(absl::string_view bytes) {
   StoredMap m;
   std::string name, canonical;
   uint8_t unknown_is_free = 0;
+  uint8_t source = 0;
   uint64_t registered = 0;
   if (!(r.Bytes(&m.id) && r.Bytes(&name) && r.F64(&m.options.robot_radius) &&
         r.F64(&m.options.raster_resolution) && r.U8(&unknown_is_free) && GetStats(&r, &m.stats) &&
-        r.U64(&registered) && r.Bytes(&canonical) && r.done())) {
+        r.U64(&registered) && r.Bytes(&canonical) &&
+        ((flags & kFlagExtended) == 0 || GetExtension(&r, &source, &m.stats)) && r.done())) {
     return absl::DataLossError("malformed payload");
   }
   m.options.unknown_is_free = unknown_is_free != 0;
   m.registered_unix_ms = static_cast<int64_t>(registered);
   DPNAV_ASSIGN_OR_RETURN(Map map, DecodeCanonicalMap(canonical, std::move(name)));
+  if ((flags & kFlagExtended) == 0) {
+    m.source = DefaultSourceKind(map);
+  } else if (SourceKindFits(source, map)) {
+    m.source = static_cast<SourceKind>(source);
+  } else {
+    return absl::DataLossError(absl::StrCat("source kind ", source, " does not fit the map"));
+  }
   // The id is a function of the content: recomputing it catches a file that
   // is intact but not what its name claims.
   if (ComputeMapId(canonical, m.options) != m.id) {

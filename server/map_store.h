@@ -1,11 +1,14 @@
 // The map store (`--map-store DIR`): each registered map is one file
-// DIR/<map id>.dpmap holding a header (magic, version, payload length,
-// SHA-256 of the payload) and the payload (id, name, options, preparation
-// figures, canonical map bytes). A file is written to a temporary name,
+// DIR/<map id>.dpmap holding a header (magic, version, flags, payload
+// length, SHA-256 of the payload) and the payload (id, name, options,
+// preparation figures, registration time, canonical map bytes and, with
+// flag 1, the map's source kind and preparation parts). A file is written to a temporary name,
 // fsynced, renamed into place and the directory fsynced, so a map whose
 // RegisterMap returned OK survives kill -9 and power loss, and readers never
-// see a half-written file under its final name. A torn or corrupted file
-// fails its checksum and is reported as DATA_LOSS.
+// see a half-written file under its final name. Every byte of a file is
+// covered: the payload by the checksum, each header field by a check of its
+// own (unknown flags are refused), so a torn or corrupted file is reported
+// as DATA_LOSS.
 //
 // Several processes may share one directory (replicas): every operation is a
 // single atomic file-system step, so MapStore keeps no state beyond the path
@@ -28,6 +31,7 @@ namespace dpnav::server {
 
 struct StoredMap {
   std::string id;
+  SourceKind source = SourceKind::kRectWorld;
   MapOptions options;
   std::shared_ptr<const Map> map;  // Canonical, not inflated; name inside.
   PrepareStats stats;              // Figures from the registering server.

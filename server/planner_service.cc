@@ -1,5 +1,6 @@
 #include "server/planner_service.h"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -12,6 +13,7 @@
 #include "server/render_handler.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
+#include "server/untrusted_text.h"
 #include "spdlog/spdlog.h"
 
 namespace dpnav::server {
@@ -40,15 +42,26 @@ class PlannerService::Call final : public grpc::ServerUnaryReactor {
     service->calls_in_flight_.fetch_sub(1);
   }
 
+  // Every answer passes here: a message that quotes a request (a parser's
+  // excerpt of a map file, a name) is escaped once, for the wire and the log.
   void Reply(const grpc::Status& status) {
     const double seconds = absl::ToDoubleSeconds(absl::Now() - arrival_);
     const absl::string_view code = GrpcCodeName(status.error_code());
     metrics_->RecordRpc(method_, code, seconds);
-    if (spdlog::should_log(spdlog::level::debug)) {
-      spdlog::debug("{} {} {:.3f} ms{}{}", std::string(method_), std::string(code), seconds * 1e3,
-                    status.ok() ? "" : ": ", status.error_message());
+    if (status.ok()) {
+      if (spdlog::should_log(spdlog::level::debug)) {
+        spdlog::debug("{} {} {:.3f} ms", std::string(method_), std::string(code), seconds * 1e3);
+      }
+      Finish(status);
+      return;
     }
-    Finish(status);
+    grpc::Status escaped(status.error_code(), EscapeUntrusted(status.error_message()),
+                         status.error_details());
+    if (spdlog::should_log(spdlog::level::debug)) {
+      spdlog::debug("{} {} {:.3f} ms: {}", std::string(method_), std::string(code), seconds * 1e3,
+                    escaped.error_message());
+    }
+    Finish(escaped);
   }
 
   bool cancelled() const { return cancelled_.load(std::memory_order_relaxed); }
@@ -104,7 +117,7 @@ std::string PointText(const v1::Point& p) { return absl::StrCat("(", p.x(), ", "
 
 void FillResult(const PlanResult& r, int64_t queue_us, v1::PlanPathResponse* out) {
   out->set_outcome(ToProtoOutcome(r.outcome));
-  out->set_message(r.message);
+  out->set_message(EscapeUntrusted(r.message));
   out->mutable_path()->Reserve(static_cast<int>(r.path.size()));
   for (const Vec2& p : r.path) SetPoint(p, out->add_path());
   out->set_length(r.length);
@@ -135,6 +148,7 @@ void ToProtoInfo(const MapSummary& s, v1::MapInfo* info) {
   info->set_map_id(s.id);
   info->set_name(s.name);
   info->set_kind(s.kind);
+  info->set_map_kind(ToProtoMapKind(s.source));
   info->set_min_x(s.bounds.min.x());
   info->set_min_y(s.bounds.min.y());
   info->set_max_x(s.bounds.max.x());
@@ -146,6 +160,12 @@ void ToProtoInfo(const MapSummary& s, v1::MapInfo* info) {
   info->set_skeleton_arcs(s.stats.skeleton_arcs);
   info->set_prepare_ms(s.stats.prepare_ms);
   info->set_bytes_held(s.stats.bytes_held);
+  v1::PrepareParts* parts = info->mutable_prepare_parts();
+  parts->set_inflate_ms(s.stats.inflate_ms);
+  parts->set_raster_ms(s.stats.raster_ms);
+  parts->set_skeleton_ms(s.stats.skeleton_ms);
+  parts->set_corner_graph_ms(s.stats.corner_graph_ms);
+  parts->set_corner_graph_bytes(s.stats.corner_graph_bytes);
   info->set_cached(s.cached);
 }
 
@@ -161,6 +181,13 @@ PlannerService::PlannerService(Deps deps)
 }
 
 PlannerService::~PlannerService() = default;
+
+grpc::Status PlannerService::Admit(const grpc::CallbackServerContext& ctx, bool mutating) const {
+  if (mutating || deps_.auth_all_rpcs) {
+    if (grpc::Status s = auth_.Check(ctx); !s.ok()) return s;
+  }
+  return CheckServing();
+}
 
 grpc::Status PlannerService::CheckServing() const {
   switch (state_.load()) {
@@ -201,7 +228,7 @@ grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* 
                                                    v1::PlanPathResponse* response) {
   auto* call = new Call(this, "PlanPath", ctx);
   if (deps_.recorder != nullptr) deps_.recorder->Record(*request, call->arrival());
-  grpc::Status s = CheckServing();
+  grpc::Status s = Admit(*ctx, /*mutating=*/false);
   if (s.ok()) s = ToGrpcStatus(CheckPlanPath(*request));
   if (!s.ok()) {
     call->Reply(s);
@@ -216,9 +243,9 @@ namespace {
 
 // One query of a plan job on its prepared map: the DP options checked
 // against the map (when `resolve_dp`), Plan(), the metrics, the result.
-// `batch`: a PlanPaths item, whose per-query faults are outcomes in its
-// result; only a stopped call (deadline, cancel) fails the RPC. Otherwise
-// PlanPath's rules: every outcome status_mapping.h maps to an error does.
+// `batch_k` >= 0: a PlanPaths item, whose every outcome (a deadline too) is
+// its result's; only a cancelled call fails the RPC. Otherwise PlanPath's
+// rules: every outcome status_mapping.h maps to an error does.
 grpc::Status PlanQuery(const PreparedMap& prepared, const PlanRequest& plan, bool resolve_dp,
                        const StopCondition& stop, int64_t queue_us, Metrics* metrics, int batch_k,
                        v1::PlanPathResponse* response) {
@@ -235,13 +262,28 @@ grpc::Status PlanQuery(const PreparedMap& prepared, const PlanRequest& plan, boo
   }
   if (batch_k < 0) {
     if (OutcomeIsRpcError(result.outcome)) return OutcomeRpcStatus(result.outcome, result.message);
-  } else if (result.outcome == PlanOutcome::kDeadlineExceeded ||
-             result.outcome == PlanOutcome::kCancelled) {
+  } else if (result.outcome == PlanOutcome::kCancelled) {
     return OutcomeRpcStatus(result.outcome,
                             absl::StrCat("queries[", batch_k, "]: ", result.message));
   }
   FillResult(result, queue_us, response);
   return grpc::Status::OK;
+}
+
+// A batch item that is not planned: its outcome and why.
+void SkipItem(v1::PlanOutcome outcome, std::string message, v1::PlanPathResponse* out) {
+  out->set_outcome(outcome);
+  out->set_message(EscapeUntrusted(message));
+}
+
+// A batch stops planning this long before the call's deadline, so that the
+// items already planned reach the client before it gives up on the call: a
+// tenth of the call's budget, at most kMaxBatchReplyMargin.
+constexpr absl::Duration kMaxBatchReplyMargin = absl::Milliseconds(100);
+
+absl::Time BatchDeadline(absl::Time arrival, absl::Time deadline) {
+  if (deadline == absl::InfiniteFuture()) return deadline;
+  return deadline - std::min(kMaxBatchReplyMargin, (deadline - arrival) / 10);
 }
 
 }  // namespace
@@ -260,17 +302,42 @@ void PlannerService::RunPlanJob(Call* call, const PlanJob& job) {
   const StopCondition stop = call->Stop();
   auto prepared = deps_.registry->Acquire(job.map_id, RobotRadiusOf(job.options), stop);
   if (!prepared.ok()) return call->Reply(ToGrpcStatus(prepared.status()));
+  // The options are the same for every query: a fault in them is the
+  // request's, checked once before any item.
+  if (job.size > 0) {
+    const PlanRequest first = job.query(0);
+    if (auto dp = ResolveDpOptions(**prepared, first.planner, first.dp); !dp.ok()) {
+      return call->Reply(ToGrpcStatus(dp.status()));
+    }
+  }
+  // A batch's items stop a little before the call's deadline (see
+  // BatchDeadline); a cancelled call still stops at once.
+  const StopCondition item_stop =
+      job.batch ? StopCondition(BatchDeadline(call->arrival(), call->deadline()),
+                                [call] { return call->cancelled(); })
+                : stop;
   for (int k = 0; k < job.size; ++k) {
-    const PlanRequest plan = job.query(k);
+    v1::PlanPathResponse* out = job.result(k);
     if (job.batch) {
-      if (StopReason why = stop.Check(); why != StopReason::kNone) {
+      const StopReason why = item_stop.Check();
+      if (why == StopReason::kCancelled) {
         return call->Reply(
             StopStatus(why, absl::StrCat("after ", k, " of ", job.size, " queries")));
       }
+      if (why == StopReason::kDeadlineExceeded) {
+        SkipItem(v1::OUTCOME_DEADLINE_EXCEEDED,
+                 absl::StrCat("not planned: the call's deadline came after ", k, " of ", job.size,
+                              " queries"),
+                 out);
+        continue;
+      }
+      if (absl::Status bad = job.check(k); !bad.ok()) {
+        SkipItem(v1::OUTCOME_INVALID_ARGUMENT, std::string(bad.message()), out);
+        continue;
+      }
     }
-    // The options are the same for every query: checked once.
-    grpc::Status s = PlanQuery(**prepared, plan, /*resolve_dp=*/k == 0, stop, queue_us,
-                               deps_.metrics, job.batch ? k : -1, job.result(k));
+    grpc::Status s = PlanQuery(**prepared, job.query(k), /*resolve_dp=*/false, item_stop, queue_us,
+                               deps_.metrics, job.batch ? k : -1, out);
     if (!s.ok()) return call->Reply(s);
   }
   call->Reply(grpc::Status::OK);
@@ -278,12 +345,12 @@ void PlannerService::RunPlanJob(Call* call, const PlanJob& job) {
 
 void PlannerService::RunPlanPath(Call* call, const v1::PlanPathRequest* request,
                                  v1::PlanPathResponse* response) {
-  RunPlanJob(call, PlanJob{request->map_id(), request->options(), 1, /*batch=*/false,
-                           [request](int) {
-                             return ToPlanRequest(request->options(), request->start(),
-                                                  request->goal());
-                           },
-                           [response](int) { return response; }});
+  RunPlanJob(call,
+             PlanJob{request->map_id(), request->options(), 1, /*batch=*/false,
+                     [request](int) {
+                       return ToPlanRequest(request->options(), request->start(), request->goal());
+                     },
+                     [response](int) { return response; }, [](int) { return absl::OkStatus(); }});
 }
 
 grpc::ServerUnaryReactor* PlannerService::PlanPaths(grpc::CallbackServerContext* ctx,
@@ -291,7 +358,7 @@ grpc::ServerUnaryReactor* PlannerService::PlanPaths(grpc::CallbackServerContext*
                                                     v1::PlanPathsResponse* response) {
   auto* call = new Call(this, "PlanPaths", ctx);
   if (deps_.recorder != nullptr) deps_.recorder->Record(*request, call->arrival());
-  grpc::Status s = CheckServing();
+  grpc::Status s = Admit(*ctx, /*mutating=*/false);
   if (s.ok()) s = ToGrpcStatus(CheckPlanPaths(*request, deps_.limits.max_batch));
   if (!s.ok()) {
     call->Reply(s);
@@ -311,14 +378,15 @@ void PlannerService::RunPlanPaths(Call* call, const v1::PlanPathsRequest* reques
                              const v1::PlanQuery& q = request->queries(k);
                              return ToPlanRequest(request->options(), q.start(), q.goal());
                            },
-                           [response](int) { return response->add_results(); }});
+                           [response](int) { return response->add_results(); },
+                           [request](int k) { return CheckPlanQuery(request->queries(k), k); }});
 }
 
 grpc::ServerUnaryReactor* PlannerService::ValidatePath(grpc::CallbackServerContext* ctx,
                                                        const v1::ValidatePathRequest* request,
                                                        v1::ValidatePathResponse* response) {
   auto* call = new Call(this, "ValidatePath", ctx);
-  grpc::Status s = CheckServing();
+  grpc::Status s = Admit(*ctx, /*mutating=*/false);
   if (s.ok()) s = ToGrpcStatus(CheckValidatePath(*request, deps_.limits.max_path_points));
   if (!s.ok()) {
     call->Reply(s);
@@ -341,6 +409,7 @@ void PlannerService::RunValidatePath(Call* call, const v1::ValidatePathRequest* 
   path.reserve(request->path_size());
   for (const v1::Point& p : request->path()) path.emplace_back(p.x(), p.y());
   int first_invalid = -1;
+  auto element = v1::ValidatePathResponse::INVALID_ELEMENT_NONE;
   std::string message;
   // Along the path: each point, then the segment that reaches it.
   for (size_t i = 0; i < path.size() && first_invalid < 0; ++i) {
@@ -352,12 +421,15 @@ void PlannerService::RunValidatePath(Call* call, const v1::ValidatePathRequest* 
     const v1::Point& p = request->path(static_cast<int>(i));
     if (!checker.Inside(path[i])) {
       first_invalid = static_cast<int>(i);
+      element = v1::ValidatePathResponse::INVALID_ELEMENT_POINT;
       message = absl::StrCat("path[", i, "] ", PointText(p), " is outside the map");
     } else if (!checker.PointFree(path[i])) {
       first_invalid = static_cast<int>(i);
+      element = v1::ValidatePathResponse::INVALID_ELEMENT_POINT;
       message = absl::StrCat("path[", i, "] ", PointText(p), " is inside an obstacle");
     } else if (i > 0 && !checker.SegmentFree(path[i - 1], path[i])) {
       first_invalid = static_cast<int>(i - 1);
+      element = v1::ValidatePathResponse::INVALID_ELEMENT_SEGMENT;
       message =
           absl::StrCat("segment ", i - 1, " ", PointText(request->path(static_cast<int>(i - 1))),
                        " -> ", PointText(p), " crosses an obstacle");
@@ -365,6 +437,7 @@ void PlannerService::RunValidatePath(Call* call, const v1::ValidatePathRequest* 
   }
   response->set_valid(first_invalid < 0);
   response->set_first_invalid_index(first_invalid);
+  response->set_first_invalid_element(element);
   response->set_message(first_invalid < 0 ? "path is free" : message);
   response->set_length(PathLength(path));
   call->Reply(grpc::Status::OK);
@@ -374,7 +447,7 @@ grpc::ServerUnaryReactor* PlannerService::Ping(grpc::CallbackServerContext* ctx,
                                                const v1::PingRequest* request,
                                                v1::PingResponse* response) {
   auto* call = new Call(this, "Ping", ctx);
-  if (grpc::Status s = CheckServing(); !s.ok()) {
+  if (grpc::Status s = Admit(*ctx, /*mutating=*/false); !s.ok()) {
     call->Reply(s);
     return call;
   }
@@ -392,7 +465,7 @@ grpc::ServerUnaryReactor* PlannerService::RenderPath(grpc::CallbackServerContext
                                                      const v1::RenderPathRequest* request,
                                                      v1::RenderPathResponse* response) {
   auto* call = new Call(this, "RenderPath", ctx);
-  grpc::Status s = CheckServing();
+  grpc::Status s = Admit(*ctx, /*mutating=*/false);
   if (s.ok()) s = ToGrpcStatus(CheckRenderPath(*request));
   if (!s.ok()) {
     call->Reply(s);
@@ -411,8 +484,7 @@ grpc::ServerUnaryReactor* PlannerService::RegisterMap(grpc::CallbackServerContex
                                                       const v1::RegisterMapRequest* request,
                                                       v1::RegisterMapResponse* response) {
   auto* call = new Call(this, "RegisterMap", ctx);
-  grpc::Status s = auth_.Check(*ctx);
-  if (s.ok()) s = CheckServing();
+  grpc::Status s = Admit(*ctx, /*mutating=*/true);
   if (s.ok() && request->map().kind_case() == v1::Map::KIND_NOT_SET) {
     s = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                      "map: no map given (set one of rect_world, grid or encoded)");
@@ -430,19 +502,21 @@ void PlannerService::RunRegisterMap(Call* call, const v1::RegisterMapRequest* re
                                     v1::RegisterMapResponse* response) {
   auto decoded = DecodeRegistration(request->map(), request->options(), deps_.limits.map);
   if (!decoded.ok()) {
-    spdlog::info("RegisterMap refused: {}", decoded.status().ToString());
+    spdlog::info("RegisterMap refused: {}", EscapeUntrusted(decoded.status().ToString()));
     return call->Reply(ToGrpcStatus(decoded.status()));
   }
   auto registered = deps_.registry->Register(*decoded);
   if (!registered.ok()) {
-    spdlog::warn("RegisterMap {} failed: {}", decoded->id, registered.status().ToString());
+    spdlog::warn("RegisterMap {} failed: {}", decoded->id,
+                 EscapeUntrusted(registered.status().ToString()));
     return call->Reply(ToGrpcStatus(registered.status()));
   }
   const MapSummary& m = registered->summary;
   spdlog::info(
       "map {} '{}' {}: {} {:.6g}x{:.6g} radius {:.6g}, raster {}x{}, skeleton {} vertices {} "
       "arcs, prepared in {:.1f} ms, {} bytes",
-      m.id, m.name, registered->already_registered ? "already registered" : "registered", m.kind,
+      m.id, EscapeUntrusted(m.name),
+      registered->already_registered ? "already registered" : "registered", m.kind,
       m.bounds.Width(), m.bounds.Height(), m.options.robot_radius, m.stats.raster_width,
       m.stats.raster_height, m.stats.skeleton_vertices, m.stats.skeleton_arcs, m.stats.prepare_ms,
       m.stats.bytes_held);
@@ -456,7 +530,7 @@ grpc::ServerUnaryReactor* PlannerService::GetMap(grpc::CallbackServerContext* ct
                                                  const v1::GetMapRequest* request,
                                                  v1::GetMapResponse* response) {
   auto* call = new Call(this, "GetMap", ctx);
-  grpc::Status s = CheckServing();
+  grpc::Status s = Admit(*ctx, /*mutating=*/false);
   if (s.ok()) s = ToGrpcStatus(CheckMapId(request->map_id()));
   if (!s.ok()) {
     call->Reply(s);
@@ -475,7 +549,7 @@ grpc::ServerUnaryReactor* PlannerService::ListMaps(grpc::CallbackServerContext* 
                                                    const v1::ListMapsRequest* /*request*/,
                                                    v1::ListMapsResponse* response) {
   auto* call = new Call(this, "ListMaps", ctx);
-  if (grpc::Status s = CheckServing(); !s.ok()) {
+  if (grpc::Status s = Admit(*ctx, /*mutating=*/false); !s.ok()) {
     call->Reply(s);
     return call;
   }
@@ -490,8 +564,7 @@ grpc::ServerUnaryReactor* PlannerService::DeleteMap(grpc::CallbackServerContext*
                                                     const v1::DeleteMapRequest* request,
                                                     v1::DeleteMapResponse* /*response*/) {
   auto* call = new Call(this, "DeleteMap", ctx);
-  grpc::Status s = auth_.Check(*ctx);
-  if (s.ok()) s = CheckServing();
+  grpc::Status s = Admit(*ctx, /*mutating=*/true);
   if (s.ok()) s = ToGrpcStatus(CheckMapId(request->map_id()));
   if (!s.ok()) {
     call->Reply(s);

@@ -49,6 +49,7 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
     Metrics* metrics = nullptr;
     RequestRecorder* recorder = nullptr;  // Null: not recording.
     std::string auth_token;               // Empty: no token needed.
+    bool auth_all_rpcs = false;           // Token on every RPC, not only mutating ones.
     std::string server_id;
     ServiceLimits limits;
   };
@@ -95,6 +96,9 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
  private:
   class Call;
   grpc::Status CheckServing() const;
+  // The bearer token when the call needs one (`mutating`, or every call with
+  // auth_all_rpcs), then CheckServing().
+  grpc::Status Admit(const grpc::CallbackServerContext& ctx, bool mutating) const;
   // Runs `work` on `pool` for `call`, answering CANCELLED / DEADLINE_EXCEEDED
   // / RESOURCE_EXHAUSTED itself when the job cannot run.
   void Enqueue(WorkerPool* pool, Call* call, std::function<void()> work);
@@ -109,6 +113,8 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
     bool batch;  // PlanPaths: per-query faults are outcomes, not RPC errors.
     absl::FunctionRef<PlanRequest(int k)> query;
     absl::FunctionRef<v1::PlanPathResponse*(int k)> result;  // Called once per k, in order.
+    // A batch item's own faults (a NaN point): that item's INVALID_ARGUMENT.
+    absl::FunctionRef<absl::Status(int k)> check;
   };
   void RunPlanJob(Call* call, const PlanJob& job);
   void RunPlanPath(Call* call, const v1::PlanPathRequest* request, v1::PlanPathResponse* response);

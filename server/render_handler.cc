@@ -15,6 +15,7 @@
 #include "core/status_macros.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
+#include "server/untrusted_text.h"
 
 namespace dpnav::server {
 namespace {
@@ -144,7 +145,7 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
     out->set_planner(ToProtoPlanner(kinds[k]));
     out->set_label(k == 0 ? "skeleton (initial)" : std::string(PlannerKindName(kinds[k])));
     out->set_outcome(ToProtoOutcome(r.outcome));
-    out->set_message(r.message);
+    out->set_message(EscapeUntrusted(r.message));
     out->set_length(r.ok() ? r.length : 0);
     out->set_points(static_cast<uint32_t>(r.ok() ? r.path.size() : 0));
     out->set_plan_us(static_cast<int64_t>(r.total_us));

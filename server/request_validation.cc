@@ -98,19 +98,21 @@ absl::Status CheckPlanPaths(const v1::PlanPathsRequest& r, int max_batch) {
                                                      " queries exceeds the limit of ", max_batch,
                                                      " (--max-batch)"));
   }
-  for (int k = 0; k < r.queries_size(); ++k) {
-    DPNAV_RETURN_IF_ERROR(CheckPoint(r.queries(k).start(), absl::StrCat("queries[", k, "].start")));
-    DPNAV_RETURN_IF_ERROR(CheckPoint(r.queries(k).goal(), absl::StrCat("queries[", k, "].goal")));
-  }
+  // Each query's own faults are its item's outcome (CheckPlanQuery), not the
+  // request's.
   return CheckPlanOptions(r.options());
+}
+
+absl::Status CheckPlanQuery(const v1::PlanQuery& q, int k) {
+  DPNAV_RETURN_IF_ERROR(CheckPoint(q.start(), absl::StrCat("queries[", k, "].start")));
+  return CheckPoint(q.goal(), absl::StrCat("queries[", k, "].goal"));
 }
 
 absl::Status CheckValidatePath(const v1::ValidatePathRequest& r, size_t max_points) {
   DPNAV_RETURN_IF_ERROR(CheckMapId(r.map_id()));
-  if (r.path_size() < 2) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("path needs at least 2 points (got ", r.path_size(), ")"));
-  }
+  // One point is a robot that stays put (PlanPath's answer when start ==
+  // goal): checked as that point.
+  if (r.path_size() < 1) return absl::InvalidArgumentError("path is empty (needs 1 point or more)");
   if (static_cast<size_t>(r.path_size()) > max_points) {
     return absl::ResourceExhaustedError(
         absl::StrCat("a path of ", r.path_size(), " points exceeds the limit of ", max_points));

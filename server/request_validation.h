@@ -30,7 +30,12 @@ PlanRequest ToPlanRequest(const v1::PlanOptions& options, const v1::Point& start
                           const v1::Point& goal);
 
 absl::Status CheckPlanPath(const v1::PlanPathRequest& request);
+// The request-level checks of a batch (map id, size, shared options). A
+// query's own points are checked by CheckPlanQuery, and a fault there is
+// that item's OUTCOME_INVALID_ARGUMENT, not the request's.
 absl::Status CheckPlanPaths(const v1::PlanPathsRequest& request, int max_batch);
+// queries[k]: INVALID_ARGUMENT when a point is not finite.
+absl::Status CheckPlanQuery(const v1::PlanQuery& query, int k);
 absl::Status CheckValidatePath(const v1::ValidatePathRequest& request, size_t max_points);
 
 }  // namespace dpnav::server

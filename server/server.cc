@@ -126,6 +126,7 @@ absl::Status Server::Listen() {
   deps.metrics = &metrics_;
   deps.recorder = recorder_.get();
   deps.auth_token = options_.auth_token;
+  deps.auth_all_rpcs = options_.auth_all_rpcs;
   deps.limits.max_batch = options_.max_batch;
   deps.limits.max_path_points = options_.max_path_points;
   deps.limits.map.max_cells = options_.max_map_cells;
@@ -137,6 +138,12 @@ absl::Status Server::Listen() {
   const std::string address = ListenAddress(options_.listen, options_.port);
   builder.AddListeningPort(address, *creds, &port_);
   builder.RegisterService(service_.get());
+  // gRPC's plugin serves reflection v1alpha; v1 is ours (see reflection_v1.h).
+  reflection_v1_ = std::make_unique<ReflectionV1Service>(
+      std::vector<std::string>{v1::PathPlanner::service_full_name(), "grpc.health.v1.Health",
+                               grpc::reflection::v1::ServerReflection::service_full_name(),
+                               "grpc.reflection.v1alpha.ServerReflection"});
+  builder.RegisterService(reflection_v1_.get());
   builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options_.max_concurrent_streams);
   grpc_server_ = builder.BuildAndStart();
@@ -290,6 +297,19 @@ void Server::AddCollectors() {
                   r.preparations);
     AppendCounter(out, "dpnav_map_preparation_failures_total", "Failed map preparations.",
                   r.preparation_failures);
+    // One counter, one sample per part: their sum is the preparations' total.
+    absl::StrAppend(out,
+                    "# HELP dpnav_map_preparation_seconds_total Wall time of successful map "
+                    "preparations by part (their sum is the total).\n"
+                    "# TYPE dpnav_map_preparation_seconds_total counter\n");
+    for (const auto& [part, seconds] :
+         {std::pair<const char*, double>{"inflate", r.inflate_seconds},
+          {"raster", r.raster_seconds},
+          {"skeleton", r.skeleton_seconds},
+          {"corner_graph", r.corner_graph_seconds}}) {
+      absl::StrAppend(out, "dpnav_map_preparation_seconds_total{part=\"", part, "\"} ", seconds,
+                      "\n");
+    }
     AppendCounter(out, "dpnav_store_loads_total", "Maps read from the map store.", r.store_loads);
     AppendGauge(out, "dpnav_serving", "1 when serving, 0 while starting or shutting down.",
                 service_->state() == PlannerService::State::kServing ? 1 : 0);

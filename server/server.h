@@ -29,6 +29,7 @@
 #include "server/metrics.h"
 #include "server/metrics_http.h"
 #include "server/planner_service.h"
+#include "server/reflection_v1.h"
 #include "server/request_recorder.h"
 #include "server/worker_pool.h"
 
@@ -59,6 +60,9 @@ struct ServerOptions {
   int64_t max_map_cells = kMaxRasterCells;
   size_t max_path_points = 100000;
   std::string auth_token;
+  // With auth_token: every PathPlanner RPC needs it, not only the mutating
+  // ones (RegisterMap, DeleteMap). Health and reflection stay open.
+  bool auth_all_rpcs = false;
   // PEM files. cert + key enable TLS; client_ca also requires and verifies
   // client certificates (mutual TLS).
   std::string tls_cert;
@@ -106,6 +110,7 @@ class Server {
   std::unique_ptr<WorkerPool> admin_pool_;
   std::unique_ptr<RequestRecorder> recorder_;
   std::unique_ptr<PlannerService> service_;
+  std::unique_ptr<ReflectionV1Service> reflection_v1_;
   std::unique_ptr<grpc::Server> grpc_server_;
   std::unique_ptr<MetricsHttpServer> metrics_http_;
   int port_ = 0;

@@ -64,6 +64,7 @@ nlohmann::ordered_json MapInfoJson(const v1::MapInfo& m) {
   j["map_id"] = m.map_id();
   j["name"] = m.name();
   j["kind"] = m.kind();
+  j["map_kind"] = v1::MapKind_Name(m.map_kind());
   j["bounds"] = {m.min_x(), m.min_y(), m.max_x(), m.max_y()};
   j["robot_radius"] = m.options().robot_radius();
   j["raster"] = {m.raster_width(), m.raster_height()};

@@ -379,12 +379,6 @@ TEST(ServerBadInput, MoreMalformedRequestsGetTheirDocumentedCodeAndAMessage) {
          });
        },
        C::INVALID_ARGUMENT},
-      {"batch with an infinite start",
-       [](auto& s, auto& m) {
-         return Batch(s, m, 3,
-                      [](auto* r) { r->mutable_queries(2)->mutable_start()->set_x(kInf); });
-       },
-       C::INVALID_ARGUMENT},
       {"batch with a malformed map id",
        [](auto& s, auto&) { return Batch(s, "m_XYZ", 1, [](auto*) {}); }, C::INVALID_ARGUMENT},
       {"PlanPaths over --max-message-bytes",

@@ -558,19 +558,16 @@ TEST(ServerMalformedRequests, EachGetsItsDocumentedCodeAndAMessage) {
       // PlanPaths.
       {"batch over --max-batch", [](auto& s, auto& m) { return Batch(s, m, 11); },
        C::RESOURCE_EXHAUSTED},
-      {"NaN in the second query",
-       [&](auto& s, auto& m) {
-         return Batch(s, m, 3, [&](auto* r) { r->mutable_queries(1)->mutable_goal()->set_x(nan); });
-       },
-       C::INVALID_ARGUMENT},
+      // (A NaN in one query is that item's OUTCOME_INVALID_ARGUMENT: see
+      // server_contract_test's BatchItemsHaveTheirOwnOutcomes.)
       {"batch on an unknown map", [&](auto& s, auto&) { return Batch(s, unknown, 2); },
        C::NOT_FOUND},
       {"batch with an empty map id", [](auto& s, auto&) { return Batch(s, "", 2); },
        C::INVALID_ARGUMENT},
       // ValidatePath.
       {"empty path", [](auto& s, auto& m) { return ValidateCall(s, m, {}); }, C::INVALID_ARGUMENT},
-      {"one-point path", [](auto& s, auto& m) { return ValidateCall(s, m, {P(10, 10)}); },
-       C::INVALID_ARGUMENT},
+      // (A one-point path is valid input: see server_contract_test's
+      // StartEqualsGoalPlansAPathThatValidates.)
       {"NaN path point",
        [&](auto& s, auto& m) {
          return ValidateCall(s, m, {P(10, 10), P(nan, 3)});

@@ -5,17 +5,21 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "absl/synchronization/notification.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "server/byte_size.h"
 #include "server/map_codec.h"
 #include "server/map_registry.h"
 #include "server/map_store.h"
 #include "server/metrics.h"
+#include "server/request_validation.h"
 #include "server/status_mapping.h"
+#include "server/untrusted_text.h"
 #include "server/worker_pool.h"
 #include "tests/server/server_test_util.h"
 
@@ -238,6 +242,7 @@ StoredMap Stored(const v1::Map& m) {
   const CanonicalMap c = MustDecode(m);
   StoredMap s;
   s.id = c.id;
+  s.source = c.source;
   s.options = c.options;
   s.map = c.map;
   s.stats.raster_width = 12;
@@ -258,8 +263,13 @@ TEST(MapRegistry, PreparesTheRefinementGraphWithTheMap) {
   ASSERT_TRUE(prepared.ok()) << prepared.status();
   // Checked before anything here asks for the graph (that would build it).
   ASSERT_TRUE((*prepared)->visibility_built());
-  EXPECT_GE(registry.Stats().cache_bytes,
-            (*prepared)->stats().bytes_held + (*prepared)->visibility().BytesHeld());
+  // bytes_held counts the corner graph once it is built, as its own part too.
+  const PrepareStats stats = (*prepared)->stats();
+  EXPECT_EQ(stats.corner_graph_bytes, (*prepared)->visibility().BytesHeld());
+  EXPECT_GT(stats.bytes_held, stats.corner_graph_bytes);
+  EXPECT_GT(stats.corner_graph_ms, 0);
+  EXPECT_GE(registry.Stats().cache_bytes, stats.bytes_held);
+  EXPECT_GT(registry.Stats().corner_graph_seconds, 0);
   EXPECT_NE((*prepared)->refinement_visibility(), nullptr);
 }
 
@@ -305,16 +315,126 @@ TEST(MapStore, DetectsTornAndCorruptFiles) {
     EXPECT_EQ(MapStore::DecodeFile(bytes.substr(0, n)).status().code(), absl::StatusCode::kDataLoss)
         << n;
   }
-  // So is every single flipped byte (sampled).
-  for (size_t k = 0; k < bytes.size(); k += 97) {
-    std::string bad = bytes;
-    bad[k] ^= 0x20;
-    EXPECT_EQ(MapStore::DecodeFile(bad).status().code(), absl::StatusCode::kDataLoss) << k;
+  // So is every flipped bit pattern in every byte: the header (magic,
+  // version, flags, length, the stored checksum) and the whole payload (id,
+  // name, options, stats, registration time, map).
+  size_t flips = 0;
+  for (size_t k = 0; k < bytes.size(); ++k) {
+    for (const char mask : {'\x01', '\x20', '\x80'}) {
+      std::string bad = bytes;
+      bad[k] ^= mask;
+      ASSERT_EQ(MapStore::DecodeFile(bad).status().code(), absl::StatusCode::kDataLoss)
+          << "byte " << k << " mask " << static_cast<int>(static_cast<unsigned char>(mask));
+      ++flips;
+    }
   }
+  EXPECT_EQ(flips, 3 * bytes.size());
   // A valid file under another map's name is refused too.
   const StoredMap b = Stored(GridMap());
   std::ofstream((*store)->PathOf(b.id), std::ios::binary) << bytes;
   EXPECT_EQ((*store)->Get(b.id).status().code(), absl::StatusCode::kDataLoss);
+}
+
+// The header's flags word (bytes 12..15, little-endian) lies outside the
+// checksum: a file with a flag no writer sets is refused, and so is one whose
+// source-kind flag was cleared (its payload no longer parses).
+TEST(MapStore, RefusesUnknownHeaderFlags) {
+  const StoredMap a = Stored(GridMap());
+  const std::string bytes = MapStore::EncodeFile(a);
+  ASSERT_EQ(bytes.substr(0, 8), "DPNAVMS1");
+  ASSERT_EQ(bytes.substr(12, 4), std::string("\x01\0\0\0", 4));
+  for (int bit = 1; bit < 32; ++bit) {
+    std::string bad = bytes;
+    bad[12 + bit / 8] ^= static_cast<char>(1 << (bit % 8));
+    const absl::Status s = MapStore::DecodeFile(bad).status();
+    EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss) << bit;
+    EXPECT_THAT(std::string(s.message()), ::testing::HasSubstr("flags")) << bit;
+  }
+  std::string cleared = bytes;
+  cleared[12] = 0;
+  EXPECT_EQ(MapStore::DecodeFile(cleared).status().code(), absl::StatusCode::kDataLoss);
+}
+
+// The source kind (MovingAI, ROS, ...) survives the store; files written
+// before it was stored (flags 0, no kind byte) still read, as the kind their
+// map's type implies.
+TEST(MapStore, KeepsTheSourceKindAndReadsFilesWithoutIt) {
+  StoredMap a = Stored(MovingAiMap());
+  a.source = SourceKind::kMovingAi;
+  auto back = MapStore::DecodeFile(MapStore::EncodeFile(a));
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->source, SourceKind::kMovingAi);
+
+  // The same file as the first format wrote it.
+  const std::string bytes = MapStore::EncodeFile(a);
+  // Without the extension (kind byte, four part times, corner-graph bytes).
+  std::string payload = bytes.substr(56, bytes.size() - 56 - 41);
+  std::string old = bytes.substr(0, 12) + std::string(4, '\0');
+  const uint64_t n = payload.size();
+  for (int k = 0; k < 8; ++k) old.push_back(static_cast<char>((n >> (8 * k)) & 0xff));
+  old += Sha256(payload) + payload;
+  auto read = MapStore::DecodeFile(old);
+  ASSERT_TRUE(read.ok()) << read.status();
+  EXPECT_EQ(read->source, SourceKind::kOccupancyGrid);
+  EXPECT_EQ(read->id, a.id);
+
+  // A kind that does not fit the map is damage.
+  StoredMap wrong = a;
+  wrong.source = SourceKind::kRectWorld;
+  EXPECT_EQ(MapStore::DecodeFile(MapStore::EncodeFile(wrong)).status().code(),
+            absl::StatusCode::kDataLoss);
+}
+
+// The request checks' non-finite guard, each coordinate of each call.
+TEST(RequestValidation, EveryNonFiniteCoordinateIsRefused) {
+  const std::string id = "m_0123456789abcdef0123456789abcdef";
+  for (const double bad : {std::nan(""), double{INFINITY}, -double{INFINITY}}) {
+    for (int field = 0; field < 4; ++field) {
+      v1::PlanPathRequest r;
+      r.set_map_id(id);
+      *r.mutable_start() = testing::P(1, 2);
+      *r.mutable_goal() = testing::P(3, 4);
+      v1::Point* p = field < 2 ? r.mutable_start() : r.mutable_goal();
+      field % 2 == 0 ? p->set_x(bad) : p->set_y(bad);
+      EXPECT_EQ(CheckPlanPath(r).code(), absl::StatusCode::kInvalidArgument) << field << bad;
+      v1::PlanQuery q;
+      *q.mutable_start() = r.start();
+      *q.mutable_goal() = r.goal();
+      const absl::Status item = CheckPlanQuery(q, 7);
+      EXPECT_EQ(item.code(), absl::StatusCode::kInvalidArgument) << field << bad;
+      EXPECT_THAT(std::string(item.message()), ::testing::HasSubstr("queries[7]"));
+    }
+    v1::ValidatePathRequest v;
+    v.set_map_id(id);
+    *v.add_path() = testing::P(1, 1);
+    *v.add_path() = testing::P(2, bad);
+    EXPECT_EQ(CheckValidatePath(v, 100).code(), absl::StatusCode::kInvalidArgument) << bad;
+  }
+  // Finite values pass, however large.
+  v1::PlanPathRequest ok;
+  ok.set_map_id(id);
+  *ok.mutable_start() = testing::P(-1e300, 1e300);
+  *ok.mutable_goal() = testing::P(0, -0.0);
+  EXPECT_TRUE(CheckPlanPath(ok).ok());
+  // A batch's points are its items' concern, not the request's.
+  v1::PlanPathsRequest batch;
+  batch.set_map_id(id);
+  *batch.add_queries()->mutable_start() = testing::P(std::nan(""), 0);
+  EXPECT_TRUE(CheckPlanPaths(batch, 10).ok());
+}
+
+TEST(UntrustedText, EscapesEverythingButPrintableAscii) {
+  EXPECT_EQ(EscapeUntrusted("plain text (1, 2) ok"), "plain text (1, 2) ok");
+  EXPECT_EQ(EscapeUntrusted("a\nb\r\tc\\d"), "a\\nb\\r\\tc\\\\d");
+  EXPECT_EQ(EscapeUntrusted(std::string("\xc3\x28\x00\x7f\x1b", 5)), "\\xc3(\\x00\\x7f\\x1b");
+  EXPECT_EQ(EscapeUntrusted("abcdef", 3), "abc...(3 more bytes)");
+  // Every byte value comes out as printable ASCII.
+  std::string all;
+  for (int c = 0; c < 256; ++c) all.push_back(static_cast<char>(c));
+  for (char c : EscapeUntrusted(all)) {
+    EXPECT_GE(c, 0x20);
+    EXPECT_LE(c, 0x7e);
+  }
 }
 
 TEST(WorkerPool, RefusesWhenFullAndRunsEverythingAccepted) {
