@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# bench/e2e_sweep.sh: issue 7's benchmark 4, end to end. dpnav-loadtest
+# bench/e2e_sweep.sh: the end-to-end throughput and latency benchmark. dpnav-loadtest
 # against one dpnav-server: for each world and planner, the maximum
 # throughput (closed loop), then open-loop runs at 25%, 50%, 80% and 100% of it,
 # beside the empty RPC (Ping, closed loop, same concurrency) measured on the

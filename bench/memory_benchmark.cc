@@ -1,4 +1,4 @@
-// Benchmark 5 (issue 7): bytes held per prepared map and per raster cell, by
+// Memory benchmark: bytes held per prepared map and per raster cell, by
 // the project's own accounting (PrepareStats::bytes_held, which the server's
 // --cache-bytes budget counts, and VisibilityGraph::BytesHeld for the lazy
 // visibility graph) cross-checked against what the heap really holds.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plots bench/scaling_benchmark's JSON output (benchmark 3 of issue 7).
+"""Plots bench/scaling_benchmark's JSON output (cost against map size).
 
     python3 bench/plot_scaling.py scaling.json bench/scaling.svg
 

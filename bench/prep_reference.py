@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Map preparation against the thinning references, in one run (issue 7, benchmark 1).
+"""Map preparation against the thinning references, in one run (bench/README.md, first section).
 
 Runs build-*/bench/thinning_benchmark (dpnav: rasterise + thin + skeleton graph, and
 thinning alone) with DPNAV_DUMP_RASTERS so that it writes the very rasters it thins,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every dpnav benchmark (issue 7) and writes bench/REPORT.md.
+# Runs every dpnav benchmark and writes bench/REPORT.md.
 #
 #   bench/run_all.sh [--quick] [--build-dir DIR] [--out FILE] [--no-build] [--only PARTS]
 #

@@ -1,4 +1,4 @@
-// Benchmark 3 (issue 7): how map preparation and per-query cost grow with the
+// Scaling benchmark: how map preparation and per-query cost grow with the
 // number of raster cells.
 //
 // Three series, each prepared with PreparedMap::Create (inflate with radius 0,

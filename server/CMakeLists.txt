@@ -1,4 +1,4 @@
-# dpnav-server (issue 3): the gRPC planning service. dpnav_server_lib holds
+# dpnav-server: the gRPC planning service (prepared maps kept per map id). dpnav_server_lib holds
 # everything but main(); the tests (tests/server) link it and run the server
 # in-process.
 find_package(OpenSSL REQUIRED)

@@ -1,4 +1,4 @@
-// Pictures of maps, skeleton graphs and paths as SVG (issue 8): obstacles or
+// Pictures of maps, skeleton graphs and paths as SVG, to see what a planner did: obstacles or
 // grid cells, optional raster layers (the thinning image, skeleton pixels),
 // the skeleton graph's arcs and vertices, the DP iterations (fading), the
 // paths, start and goal, and a legend with the lengths.

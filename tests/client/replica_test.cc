@@ -1,10 +1,10 @@
-// Issue 5's topology on loopback: three dpnav-server processes sharing one
+// Replicated servers on loopback: three dpnav-server processes sharing one
 // map store; a client with target ipv4:127.0.0.1:P1,127.0.0.1:P2,127.0.0.1:P3
 // and round robin. A map registered through one replica is planned on by all
 // of them, calls spread over all three, and when one replica is killed
 // (SIGKILL) in the middle of a bounded load, gRPC's retries (the client's
-// service config) keep the failures of idempotent calls at zero. Also issue
-// 6's restart fault: a server killed and restarted on its port under load.
+// service config) keep the failures of idempotent calls at zero. Also a restart: a
+// server killed and restarted on its port under load loses no idempotent call.
 #include <atomic>
 #include <fstream>
 #include <set>
@@ -172,7 +172,7 @@ TEST(ReplicaTest, RoundRobinOverThreeReplicasAndAKilledOneCostsNoIdempotentCall)
   EXPECT_TRUE(info.ok()) << info.status();
 }
 
-// Issue 6's restart fault: one server with a store is killed (SIGKILL) under
+// A restart loses no idempotent call: one server with a store is killed (SIGKILL) under
 // load and started again on the same port; with wait_for_ready and the
 // retries every idempotent call ends OK.
 TEST(RestartTest, ALoadThroughAServerRestartLosesNoIdempotentCall) {

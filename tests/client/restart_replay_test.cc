@@ -1,4 +1,4 @@
-// Issue 6's restart fault, the cases replica_test.cc (RestartTest: kill -9,
+// A restarted server loses no idempotent call: the cases replica_test.cc (RestartTest: kill -9,
 // PlanPath + ValidatePath through the client library) leaves out:
 //  - a graceful stop (SIGTERM: NOT_SERVING, new calls UNAVAILABLE, drain,
 //    exit 0) and a restart on the same port and store, under a closed-loop

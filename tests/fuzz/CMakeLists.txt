@@ -1,4 +1,4 @@
-# Fuzz targets (issue 6): one <name>_fuzzer.cc per target, each defining
+# Fuzz targets (bad input never crashes or hangs): one <name>_fuzzer.cc per target, each defining
 # LLVMFuzzerTestOneInput; seed corpora in corpus/<name>/.
 # - DPNAV_BUILD_FUZZERS=ON (preset `fuzz`, clang): linked with libFuzzer,
 #   ASan and UBSan (the top CMakeLists instruments all project code).

@@ -1,4 +1,4 @@
-// Issue 6's crash fault, repeated: a real dpnav-server process on loopback
+// A crash loses no acknowledged map, repeated: a real dpnav-server process on loopback
 // with a --map-store is killed (SIGKILL) at a random moment while clients
 // stream RegisterMap calls of distinct small generated maps, then restarted
 // on the same store, ten times per test case (two cases: 20 kills). After

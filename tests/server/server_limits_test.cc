@@ -1,4 +1,4 @@
-// Issue 6's security and overload checks on a real dpnav-server process:
+// The server's security and overload requirements on a real dpnav-server process:
 //  - by default it listens on loopback only: the kernel's socket table
 //    (/proc/net/tcp, tcp6) shows the gRPC and metrics ports bound to
 //    127.0.0.1 and nothing else, and a non-loopback address of this machine
