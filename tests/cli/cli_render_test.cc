@@ -11,6 +11,7 @@
 #include "nlohmann/json.hpp"
 #include "server/server.h"
 #include "tests/client/client_test_util.h"
+#include "tests/testing/param_name.h"
 #include "tests/testing/svg_check.h"
 
 namespace dpnav {
@@ -99,37 +100,77 @@ TEST_F(CliRenderTest, WritesAPng) {
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
-TEST_F(CliRenderTest, ErrorsAreOneLineWithTheirExitCode) {
-  const std::string out = dir_.File("x.svg");
-  struct Case {
-    std::vector<std::string> args;
-    int exit_code;
-  };
-  const std::vector<Case> cases = {
-      {{"render", "--map-id", "m_0123456789abcdef0123456789abcdef", "--from", "1,1", "--to", "2,2",
-        "--out", out},
-       1},  // NOT_FOUND.
-      {{"render", "--map-id", id_, "--from", "1,1", "--to", "2,2", "--size", "5", "--out", out},
-       1},  // INVALID_ARGUMENT from the server.
-      {{"render", "--map-id", id_, "--from", "1,1", "--to", "2,2", "--out", dir_.File("x.gif")}, 2},
-      {{"render", "--map-id", id_, "--from", "1,1", "--to", "2,2"}, 2},
-      {{"render", "--from", "1,1", "--to", "2,2", "--out", out}, 2},
-      {{"render", "--map-id", id_, "--from", "1", "--to", "2,2", "--out", out}, 2},
-      {{"render", "--map-id", id_, "--from", "1,1", "--to", "2,2", "--planner", "astar", "--out",
-        out},
-       2},
-      {{"render", "--map-id", id_, "--from", "1,1", "--to", "2,2", "--out",
-        "/nonexistent/dir/x.svg"},
-       1},
-  };
-  for (const Case& c : cases) {
-    auto r = Dpnav(c.args);
-    EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(c.args, " ") << ": " << r.err;
-    EXPECT_EQ(CountLines(r.err), 1) << absl::StrJoin(c.args, " ") << ": " << r.err;
+// A bad `dpnav render` call. Its arguments may name "{id}" (the registered
+// map), "{out}" (an SVG in the fixture's directory) and "{file:NAME}" (NAME
+// there).
+struct RenderError {
+  const char* what;
+  std::vector<std::string> args;
+  int exit_code;
+};
+
+void PrintTo(const RenderError& c, std::ostream* os) { *os << c.what; }
+
+class CliRenderErrors : public CliRenderTest, public ::testing::WithParamInterface<RenderError> {
+ protected:
+  std::vector<std::string> Resolve(std::vector<std::string> args) const {
+    for (std::string& a : args) {
+      if (a == "{id}") {
+        a = id_;
+      } else if (a == "{out}") {
+        a = dir_.File("x.svg");
+      } else if (a.rfind("{file:", 0) == 0) {
+        a = dir_.File(a.substr(6, a.size() - 7));
+      }
+    }
+    return args;
   }
-  // The server's code is named in the message.
+};
+
+TEST_P(CliRenderErrors, AreOneLineWithTheirExitCode) {
+  const RenderError& c = GetParam();
+  const std::vector<std::string> args = Resolve(c.args);
+  auto r = Dpnav(args);
+  EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(args, " ") << ": " << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << absl::StrJoin(args, " ") << ": " << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, CliRenderErrors,
+    ::testing::ValuesIn(std::vector<RenderError>{
+        {"unknown map (NOT_FOUND)",
+         {"render", "--map-id", "m_0123456789abcdef0123456789abcdef", "--from", "1,1", "--to",
+          "2,2", "--out", "{out}"},
+         1},
+        {"size too small (INVALID_ARGUMENT from the server)",
+         {"render", "--map-id", "{id}", "--from", "1,1", "--to", "2,2", "--size", "5", "--out",
+          "{out}"},
+         1},
+        {"unknown output format",
+         {"render", "--map-id", "{id}", "--from", "1,1", "--to", "2,2", "--out", "{file:x.gif}"},
+         2},
+        {"no out", {"render", "--map-id", "{id}", "--from", "1,1", "--to", "2,2"}, 2},
+        {"no map id", {"render", "--from", "1,1", "--to", "2,2", "--out", "{out}"}, 2},
+        {"one coordinate",
+         {"render", "--map-id", "{id}", "--from", "1", "--to", "2,2", "--out", "{out}"},
+         2},
+        {"unknown planner",
+         {"render", "--map-id", "{id}", "--from", "1,1", "--to", "2,2", "--planner", "astar",
+          "--out", "{out}"},
+         2},
+        {"output directory missing",
+         {"render", "--map-id", "{id}", "--from", "1,1", "--to", "2,2", "--out",
+          "/nonexistent/dir/x.svg"},
+         1},
+    }),
+    [](const ::testing::TestParamInfo<RenderError>& info) {
+      return ::dpnav::testing::ParamTestName(info.param.what);
+    });
+
+// The server's code is named in the message.
+TEST_F(CliRenderTest, ErrorNamesTheServersCode) {
   auto r = Dpnav({"render", "--map-id", "m_0123456789abcdef0123456789abcdef", "--from", "1,1",
-                  "--to", "2,2", "--out", out});
+                  "--to", "2,2", "--out", dir_.File("x.svg")});
   EXPECT_NE(r.err.find("NOT_FOUND"), std::string::npos) << r.err;
 }
 

@@ -10,6 +10,7 @@
 #include "nlohmann/json.hpp"
 #include "server/server.h"
 #include "tests/client/client_test_util.h"
+#include "tests/testing/param_name.h"
 
 namespace dpnav {
 namespace {
@@ -130,31 +131,51 @@ TEST_F(CliServerTest, RegisterMapsPlan) {
   EXPECT_NE(r.err.find("NOT_FOUND"), std::string::npos) << r.err;
 }
 
-TEST_F(CliServerTest, ErrorsAreOneLineWithTheirExitCode) {
-  struct Case {
-    std::vector<std::string> args;
-    int exit_code;
-  };
-  const std::vector<Case> cases = {
-      {{"plan", "--map", "nope", "--from", "1,1", "--to", "2,2"}, 1},  // NOT_FOUND.
-      {{"plan", "--map", "x", "--from", "1", "--to", "2,2"}, 2},
-      {{"plan", "--map", "x", "--from", "nan,1", "--to", "2,2"}, 2},
-      {{"plan", "--from", "1,1", "--to", "2,2"}, 2},
-      {{"plan", "--map", "x", "--from", "1,1", "--to", "2,2", "--planner", "astar"}, 2},
-      {{"register"}, 2},
-      {{"register", "/nonexistent/world.json", "--token", "tok"}, 1},
-      {{"register", SourcePath("examples/maps/README.md"), "--token", "tok"}, 1},
-      {{"maps", "--bogus"}, 2},
-      {{"frobnicate"}, 2},
-      {{}, 2},
-      {{"--tls-ca", "/nonexistent/ca.pem", "maps"}, 1},
-      {{"--deadline-ms", "0", "maps"}, 2},
-  };
-  for (const Case& c : cases) {
-    auto r = Dpnav(c.args);
-    EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(c.args, " ") << ": " << r.err;
-    EXPECT_EQ(CountLines(r.err), 1) << absl::StrJoin(c.args, " ") << ": " << r.err;
-  }
+struct ErrorCase {
+  const char* what;
+  std::vector<std::string> args;
+  int exit_code;
+};
+
+void PrintTo(const ErrorCase& c, std::ostream* os) { *os << c.what; }
+
+class CliServerErrors : public CliServerTest, public ::testing::WithParamInterface<ErrorCase> {};
+
+TEST_P(CliServerErrors, AreOneLineWithTheirExitCode) {
+  const ErrorCase& c = GetParam();
+  auto r = Dpnav(c.args);
+  EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(c.args, " ") << ": " << r.err;
+  EXPECT_EQ(CountLines(r.err), 1) << absl::StrJoin(c.args, " ") << ": " << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, CliServerErrors,
+    ::testing::ValuesIn(std::vector<ErrorCase>{
+        {"plan on an unknown map (NOT_FOUND)",
+         {"plan", "--map", "nope", "--from", "1,1", "--to", "2,2"},
+         1},
+        {"one coordinate", {"plan", "--map", "x", "--from", "1", "--to", "2,2"}, 2},
+        {"NaN coordinate", {"plan", "--map", "x", "--from", "nan,1", "--to", "2,2"}, 2},
+        {"plan without a map", {"plan", "--from", "1,1", "--to", "2,2"}, 2},
+        {"unknown planner",
+         {"plan", "--map", "x", "--from", "1,1", "--to", "2,2", "--planner", "astar"},
+         2},
+        {"register without a file", {"register"}, 2},
+        {"register a missing file", {"register", "/nonexistent/world.json", "--token", "tok"}, 1},
+        {"register a file that is no map",
+         {"register", SourcePath("examples/maps/README.md"), "--token", "tok"},
+         1},
+        {"unknown flag", {"maps", "--bogus"}, 2},
+        {"unknown command", {"frobnicate"}, 2},
+        {"no command", {}, 2},
+        {"missing TLS CA file", {"--tls-ca", "/nonexistent/ca.pem", "maps"}, 1},
+        {"zero deadline", {"--deadline-ms", "0", "maps"}, 2},
+    }),
+    [](const ::testing::TestParamInfo<ErrorCase>& info) {
+      return ::dpnav::testing::ParamTestName(info.param.what);
+    });
+
+TEST_F(CliServerTest, HelpExitsZero) {
   auto r = Dpnav({"help"});
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("register"), std::string::npos);

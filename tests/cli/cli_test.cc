@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -18,6 +19,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "testing/param_name.h"
 #include "testing/test_support.h"
 
 namespace dpnav {
@@ -232,80 +234,176 @@ void ExpectOneLineError(const CliRun& r, int code, const std::string& fragment) 
   EXPECT_THAT(err[0], HasSubstr(fragment)) << r.err;
 }
 
-TEST(PlanBatch, UsageErrors) {
-  const std::string map = kData + "/tiny_world.json", scen = kData + "/tiny_world.scen";
-  const struct {
-    std::vector<std::string> args;
-    const char* fragment;
-  } cases[] = {
-      {{"plan-batch"}, "--map"},
-      {{"plan-batch", "--map", map}, "--scen"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--planner", "astar"}, "astar"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--window", "0"}, "--window"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--window", "1000000"}, "--window"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--window", "4"}, "--window"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--window", "three"}, "--window"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--cell", "-1"}, "--cell"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--cell", "nan"}, "--cell"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--robot-radius", "-1"}, "--robot-radius"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--robot-radius", "inf"}, "--robot-radius"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--limit", "0"}, "--limit"},
-      {{"plan-batch", "--map", map, "--scen", scen, "--bogus", "1"}, "--bogus"},
-      {{"plan-batch", "--map", map, "--scen", scen, "stray"}, "stray"},
-      {{"plan-batch", "--map", map, "--map", map, "--scen", scen}, "twice"},
-      {{"plan-batch", "--map", map, "--scen"}, "--scen"},
-      {{"frobnicate"}, "frobnicate"},
-      {{"paper-tables"}, "--worlds"},
-      {{"paper-tables", "--worlds", kData, "--repeat", "0"}, "--repeat"},
-      {{"paper-tables", "--worlds", kData, "--window", "2"}, "--window"},
-  };
-  for (const auto& c : cases) {
-    SCOPED_TRACE(absl::StrJoin(c.args, " "));
-    ExpectOneLineError(RunDpnav(c.args), 2, c.fragment);
-  }
+struct UsageCase {
+  const char* what;
+  std::vector<std::string> args;
+  const char* fragment;  // In the one error line.
+};
+
+void PrintTo(const UsageCase& c, std::ostream* os) { *os << c.what; }
+
+class PlanBatchUsageErrors : public ::testing::TestWithParam<UsageCase> {};
+
+TEST_P(PlanBatchUsageErrors, ExitTwoWithOneLine) {
+  const UsageCase& c = GetParam();
+  SCOPED_TRACE(absl::StrJoin(c.args, " "));
+  ExpectOneLineError(RunDpnav(c.args), 2, c.fragment);
+}
+
+const std::string kMap = kData + "/tiny_world.json";
+const std::string kScen = kData + "/tiny_world.scen";
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, PlanBatchUsageErrors,
+    ::testing::ValuesIn(std::vector<UsageCase>{
+        {"no map", {"plan-batch"}, "--map"},
+        {"no scenario", {"plan-batch", "--map", kMap}, "--scen"},
+        {"unknown planner",
+         {"plan-batch", "--map", kMap, "--scen", kScen, "--planner", "astar"},
+         "astar"},
+        {"W 0", {"plan-batch", "--map", kMap, "--scen", kScen, "--window", "0"}, "--window"},
+        {"W 10^6",
+         {"plan-batch", "--map", kMap, "--scen", kScen, "--window", "1000000"},
+         "--window"},
+        {"even W", {"plan-batch", "--map", kMap, "--scen", kScen, "--window", "4"}, "--window"},
+        {"W as text",
+         {"plan-batch", "--map", kMap, "--scen", kScen, "--window", "three"},
+         "--window"},
+        {"negative cell", {"plan-batch", "--map", kMap, "--scen", kScen, "--cell", "-1"}, "--cell"},
+        {"NaN cell", {"plan-batch", "--map", kMap, "--scen", kScen, "--cell", "nan"}, "--cell"},
+        {"negative radius",
+         {"plan-batch", "--map", kMap, "--scen", kScen, "--robot-radius", "-1"},
+         "--robot-radius"},
+        {"infinite radius",
+         {"plan-batch", "--map", kMap, "--scen", kScen, "--robot-radius", "inf"},
+         "--robot-radius"},
+        {"zero limit", {"plan-batch", "--map", kMap, "--scen", kScen, "--limit", "0"}, "--limit"},
+        {"unknown flag", {"plan-batch", "--map", kMap, "--scen", kScen, "--bogus", "1"}, "--bogus"},
+        {"stray argument", {"plan-batch", "--map", kMap, "--scen", kScen, "stray"}, "stray"},
+        {"map given twice", {"plan-batch", "--map", kMap, "--map", kMap, "--scen", kScen}, "twice"},
+        {"flag without its value", {"plan-batch", "--map", kMap, "--scen"}, "--scen"},
+        {"unknown command", {"frobnicate"}, "frobnicate"},
+        {"paper tables without worlds", {"paper-tables"}, "--worlds"},
+        {"paper tables zero repeats",
+         {"paper-tables", "--worlds", kData, "--repeat", "0"},
+         "--repeat"},
+        {"paper tables even W", {"paper-tables", "--worlds", kData, "--window", "2"}, "--window"},
+    }),
+    [](const ::testing::TestParamInfo<UsageCase>& info) {
+      return ::dpnav::testing::ParamTestName(info.param.what);
+    });
+
+TEST(PlanBatch, NoCommandIsAUsageErrorAndHelpIsNot) {
   EXPECT_EQ(RunDpnav({}).exit_code, 2);
   EXPECT_EQ(RunDpnav({"help"}).exit_code, 0);
   EXPECT_EQ(RunDpnav({"plan-batch", "--help"}).exit_code, 0);
 }
 
-TEST(PlanBatch, MalformedInputsExitNonZeroWithOneLine) {
+// A malformed plan-batch input: the map and scenario files, each either a
+// file of tests/data/cli, a name under the row's directory ("{d}/NAME") or a
+// file written there for the row (`write`: name and content), and what the one
+// error line names.
+struct MalformedCase {
+  const char* what;
+  std::string map, scen;
+  const char* fragment;
+  std::vector<std::pair<std::string, std::string>> write = {};
+};
+
+void PrintTo(const MalformedCase& c, std::ostream* os) { *os << c.what; }
+
+class PlanBatchMalformedInputs : public ::testing::TestWithParam<MalformedCase> {};
+
+TEST_P(PlanBatchMalformedInputs, ExitNonZeroWithOneLine) {
+  const MalformedCase& c = GetParam();
   Dir d;
-  const std::string scen = kData + "/tiny_world.scen";
-  const std::string map = kData + "/tiny_world.json";
-  d.Write("sub.pgm", "P5\n6 4\n255\n\x01\x02");  // Truncated.
-  d.Write("bad_image.yaml", "image: sub.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n");
-  d.Write("escape.yaml", "image: ../tiny_ros.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n");
-  d.Write("noimage.yaml", "resolution: 0.5\norigin: [0, 0, 0]\n");
-  d.Write("nores.yaml", "image: sub.pgm\norigin: [0, 0, 0]\n");
-  d.Write("mode.yaml", "image: sub.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: magic\n");
-  const struct {
-    std::string map, scen;
-    const char* fragment;
-  } cases[] = {
-      {d.path().string() + "/absent.json", scen, "NOT_FOUND"},
-      {d.Write("w.txt", "x"), scen, "extension"},
-      {d.Write("nan.json", R"({"width": "NaN", "height": 10})"), scen, "width"},
-      {d.Write("neg.json", R"({"width": -1, "height": 10})"), scen, "width"},
-      {d.Write("trunc.json", R"({"width": 10, "height": )"), scen, "INVALID_ARGUMENT"},
-      {d.Write("huge.map", "type octile\nheight 1000000000\nwidth 1000000000\nmap\n"), scen,
-       "RESOURCE_EXHAUSTED"},
-      {d.Write("short.map", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n"), scen, "row"},
-      {d.Write("hdr.map", "type octile\nheight x\nwidth 3\nmap\n...\n"), scen, "height"},
-      {d.path().string() + "/bad_image.yaml", scen, "truncated"},
-      {d.path().string() + "/escape.yaml", scen, "escapes"},
-      {d.path().string() + "/noimage.yaml", scen, "image"},
-      {d.path().string() + "/nores.yaml", scen, "resolution"},
-      {d.path().string() + "/mode.yaml", scen, "mode"},
-      {map, d.Write("nan.scen", "version 1\n0 m 1 1 nan 0 1 1 1\n"), "line 2"},
-      {map, d.Write("short.scen", "0 m 1 1 0 0 1 1\n"), "line 1"},
-      {map, d.path().string() + "/absent.scen", "NOT_FOUND"},
+  // The ROS maps' shared image (truncated), and the row's own files.
+  d.Write("sub.pgm", "P5\n6 4\n255\n\x01\x02");
+  for (const auto& [name, content] : c.write) d.Write(name, content);
+  auto resolve = [&](const std::string& f) {
+    return absl::StartsWith(f, "{d}/") ? (d.path() / f.substr(4)).string() : f;
   };
-  for (const auto& c : cases) {
-    SCOPED_TRACE(c.map + " " + c.scen);
-    ExpectOneLineError(PlanBatch({"--map", c.map, "--scen", c.scen, "--planner", "visibility"}), 1,
-                       c.fragment);
-  }
+  const std::string map = resolve(c.map), scen = resolve(c.scen);
+  SCOPED_TRACE(map + " " + scen);
+  ExpectOneLineError(PlanBatch({"--map", map, "--scen", scen, "--planner", "visibility"}), 1,
+                     c.fragment);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, PlanBatchMalformedInputs,
+    ::testing::ValuesIn(std::vector<MalformedCase>{
+        {"absent map", "{d}/absent.json", kScen, "NOT_FOUND"},
+        {"unknown extension", "{d}/w.txt", kScen, "extension", {{"w.txt", "x"}}},
+        {"NaN width",
+         "{d}/nan.json",
+         kScen,
+         "width",
+         {{"nan.json", R"({"width": "NaN", "height": 10})"}}},
+        {"negative width",
+         "{d}/neg.json",
+         kScen,
+         "width",
+         {{"neg.json", R"({"width": -1, "height": 10})"}}},
+        {"truncated JSON",
+         "{d}/trunc.json",
+         kScen,
+         "INVALID_ARGUMENT",
+         {{"trunc.json", R"({"width": 10, "height": )"}}},
+        {"10^9 x 10^9 MovingAI",
+         "{d}/huge.map",
+         kScen,
+         "RESOURCE_EXHAUSTED",
+         {{"huge.map", "type octile\nheight 1000000000\nwidth 1000000000\nmap\n"}}},
+        {"short MovingAI row",
+         "{d}/short.map",
+         kScen,
+         "row",
+         {{"short.map", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n"}}},
+        {"MovingAI height as text",
+         "{d}/hdr.map",
+         kScen,
+         "height",
+         {{"hdr.map", "type octile\nheight x\nwidth 3\nmap\n...\n"}}},
+        {"truncated PGM",
+         "{d}/bad_image.yaml",
+         kScen,
+         "truncated",
+         {{"bad_image.yaml", "image: sub.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"}}},
+        {"YAML image escaping",
+         "{d}/escape.yaml",
+         kScen,
+         "escapes",
+         {{"escape.yaml", "image: ../tiny_ros.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n"}}},
+        {"YAML without image",
+         "{d}/noimage.yaml",
+         kScen,
+         "image",
+         {{"noimage.yaml", "resolution: 0.5\norigin: [0, 0, 0]\n"}}},
+        {"YAML without resolution",
+         "{d}/nores.yaml",
+         kScen,
+         "resolution",
+         {{"nores.yaml", "image: sub.pgm\norigin: [0, 0, 0]\n"}}},
+        {"YAML unknown mode",
+         "{d}/mode.yaml",
+         kScen,
+         "mode",
+         {{"mode.yaml", "image: sub.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: magic\n"}}},
+        {"NaN scenario point",
+         kMap,
+         "{d}/nan.scen",
+         "line 2",
+         {{"nan.scen", "version 1\n0 m 1 1 nan 0 1 1 1\n"}}},
+        {"short scenario line",
+         kMap,
+         "{d}/short.scen",
+         "line 1",
+         {{"short.scen", "0 m 1 1 0 0 1 1\n"}}},
+        {"absent scenario", kMap, "{d}/absent.scen", "NOT_FOUND"},
+    }),
+    [](const ::testing::TestParamInfo<MalformedCase>& info) {
+      return ::dpnav::testing::ParamTestName(info.param.what);
+    });
 
 TEST(PlanBatch, NanQueryPointIsAFailedQueryNotACrash) {
   // A scenario line must have finite numbers, so NaN is a malformed file;

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/testing/param_name.h"
 #include "tests/testing/svg_check.h"
 
 namespace dpnav {
@@ -45,9 +47,10 @@ std::string Quote(const std::string& s) {
 class RenderCommandTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           absl::StrCat("dpnav_render_cli_", ::getpid(), "_",
-                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    // One directory per test; a table row's name ("Test/row") holds a '/'.
+    std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(test.begin(), test.end(), '/', '_');
+    dir_ = fs::temp_directory_path() / absl::StrCat("dpnav_render_cli_", ::getpid(), "_", test);
     fs::create_directories(dir_);
     // 100 x 50 with three rectangles.
     world_ = Write("small.json", R"({"name": "small <&> world", "width": 100, "height": 50,
@@ -194,42 +197,94 @@ TEST_F(RenderCommandTest, FailedQueryIsANoteNotAnError) {
   EXPECT_TRUE(ParseSvgText(Slurp(Path("f.svg"))).ok);
 }
 
-TEST_F(RenderCommandTest, BadFlagsAndInputsHaveTheirExitCodes) {
-  const std::string out = Path("x.svg");
-  struct Case {
-    std::vector<std::string> args;
-    int exit_code;
-    std::string message;
-  };
-  const std::vector<Case> cases = {
-      {{"--map", world_}, 2, "--out"},
-      {{"--out", out}, 2, "--map"},
-      {{"--map", world_, "--out", out, "--from", "1,2"}, 2, "--to"},
-      {{"--map", world_, "--out", out, "--from", "1,x", "--to", "2,2"}, 2, "--from"},
-      {{"--map", world_, "--out", out, "--from", "1,2", "--to", "2,2", "--scen", grid_scen_},
-       2,
-       "either"},
-      {{"--map", world_, "--out", out, "--id", "1"}, 2, "--scen"},
-      {{"--map", world_, "--out", out, "--planner", "astar", "--from", "1,2", "--to", "3,4"},
-       2,
-       "astar"},
-      {{"--map", world_, "--out", out, "--thinning", "-3"}, 2, "--thinning"},
-      {{"--map", world_, "--out", out, "--size", "5"}, 2, "--size"},
-      {{"--map", world_, "--out", out, "--iterations"}, 2, "--iterations"},
-      {{"--map", world_, "--out", out, "--bogus"}, 2, "bogus"},
-      {{"--map", Path("missing.json"), "--out", out}, 1, "missing.json"},
-      {{"--map", Path("notes.txt"), "--out", out}, 2, "notes.txt"},
-      {{"--map", grid_, "--scen", grid_scen_, "--id", "7", "--out", out}, 1, "--id 7"},
-      {{"--map", world_, "--out", Path("no/such/dir/x.svg")}, 1, "x.svg"},
-  };
-  for (const Case& c : cases) {
-    Run r = Render(c.args);
-    EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(c.args, " ") << "\n" << r.err;
-    EXPECT_THAT(r.err, HasSubstr(c.message)) << absl::StrJoin(c.args, " ");
-    EXPECT_THAT(r.err, HasSubstr("dpnav render: error:")) << absl::StrJoin(c.args, " ");
+// A bad `dpnav render` call. Its arguments may name the fixture's files:
+// "{world}", "{grid}", "{grid_scen}", "{out}" (the SVG that must not be
+// written) and "{path:NAME}" (NAME in the fixture's directory).
+struct BadRender {
+  const char* what;
+  std::vector<std::string> args;
+  int exit_code;
+  std::string message;
+};
+
+void PrintTo(const BadRender& c, std::ostream* os) { *os << c.what; }
+
+class RenderCommandBadFlags : public RenderCommandTest,
+                              public ::testing::WithParamInterface<BadRender> {
+ protected:
+  std::vector<std::string> Resolve(std::vector<std::string> args) const {
+    for (std::string& a : args) {
+      if (a == "{world}") {
+        a = world_;
+      } else if (a == "{grid}") {
+        a = grid_;
+      } else if (a == "{grid_scen}") {
+        a = grid_scen_;
+      } else if (a == "{out}") {
+        a = Path("x.svg");
+      } else if (a.rfind("{path:", 0) == 0) {
+        a = Path(a.substr(6, a.size() - 7));
+      }
+    }
+    return args;
   }
-  EXPECT_FALSE(fs::exists(out));
+};
+
+TEST_P(RenderCommandBadFlags, HaveTheirExitCodes) {
+  const BadRender& c = GetParam();
+  const std::vector<std::string> args = Resolve(c.args);
+  Run r = Render(args);
+  EXPECT_EQ(r.exit_code, c.exit_code) << absl::StrJoin(args, " ") << "\n" << r.err;
+  EXPECT_THAT(r.err, HasSubstr(c.message)) << absl::StrJoin(args, " ");
+  EXPECT_THAT(r.err, HasSubstr("dpnav render: error:")) << absl::StrJoin(args, " ");
+  EXPECT_FALSE(fs::exists(Path("x.svg")));
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, RenderCommandBadFlags,
+    ::testing::ValuesIn(std::vector<BadRender>{
+        {"no out", {"--map", "{world}"}, 2, "--out"},
+        {"no map", {"--out", "{out}"}, 2, "--map"},
+        {"from without to", {"--map", "{world}", "--out", "{out}", "--from", "1,2"}, 2, "--to"},
+        {"bad from",
+         {"--map", "{world}", "--out", "{out}", "--from", "1,x", "--to", "2,2"},
+         2,
+         "--from"},
+        {"points and a scenario",
+         {"--map", "{world}", "--out", "{out}", "--from", "1,2", "--to", "2,2", "--scen",
+          "{grid_scen}"},
+         2,
+         "either"},
+        {"id without a scenario", {"--map", "{world}", "--out", "{out}", "--id", "1"}, 2, "--scen"},
+        {"unknown planner",
+         {"--map", "{world}", "--out", "{out}", "--planner", "astar", "--from", "1,2", "--to",
+          "3,4"},
+         2,
+         "astar"},
+        {"negative thinning",
+         {"--map", "{world}", "--out", "{out}", "--thinning", "-3"},
+         2,
+         "--thinning"},
+        {"size too small", {"--map", "{world}", "--out", "{out}", "--size", "5"}, 2, "--size"},
+        {"iterations without a value",
+         {"--map", "{world}", "--out", "{out}", "--iterations"},
+         2,
+         "--iterations"},
+        {"unknown flag", {"--map", "{world}", "--out", "{out}", "--bogus"}, 2, "bogus"},
+        {"missing map", {"--map", "{path:missing.json}", "--out", "{out}"}, 1, "missing.json"},
+        {"unknown map extension", {"--map", "{path:notes.txt}", "--out", "{out}"}, 2, "notes.txt"},
+        {"scenario id out of range",
+         {"--map", "{grid}", "--scen", "{grid_scen}", "--id", "7", "--out", "{out}"},
+         1,
+         "--id 7"},
+        {"output directory missing",
+         {"--map", "{world}", "--out", "{path:no/such/dir/x.svg}"},
+         1,
+         "x.svg"},
+    }),
+    [](const ::testing::TestParamInfo<BadRender>& info) {
+      return ::dpnav::testing::ParamTestName(info.param.what);
+    });
 
 TEST_F(RenderCommandTest, HelpListsTheFlags) {
   Run r = Render({"--help"});

@@ -10,6 +10,7 @@
 #include "gtest/gtest.h"
 #include "server/render_handler.h"
 #include "tests/server/server_test_util.h"
+#include "tests/testing/param_name.h"
 #include "tests/testing/svg_check.h"
 
 namespace dpnav::server::testing {
@@ -156,54 +157,67 @@ TEST_F(ServerRenderPathTest, PngStartsWithThePngSignature) {
   EXPECT_EQ(resp.paths_size(), 3);
 }
 
-TEST_F(ServerRenderPathTest, BadRequestsGetTheirCodes) {
-  struct Case {
-    const char* what;
-    std::function<void(v1::RenderPathRequest*)> change;
-    grpc::StatusCode code;
-  };
-  const std::vector<Case> cases = {
-      {"unknown map id", [](auto* r) { r->set_map_id("m_0123456789abcdef0123456789abcdef"); },
-       grpc::StatusCode::NOT_FOUND},
-      {"malformed map id", [](auto* r) { r->set_map_id("world"); },
-       grpc::StatusCode::INVALID_ARGUMENT},
-      {"size too small", [](auto* r) { r->set_size_px(8); }, grpc::StatusCode::INVALID_ARGUMENT},
-      {"size too large", [](auto* r) { r->set_size_px(5000); }, grpc::StatusCode::INVALID_ARGUMENT},
-      {"unknown planner", [](auto* r) { r->add_planners(static_cast<v1::Planner>(42)); },
-       grpc::StatusCode::INVALID_ARGUMENT},
-      {"planner twice",
-       [](auto* r) {
-         r->add_planners(v1::PLANNER_DP);
-         r->add_planners(v1::PLANNER_DP);
-       },
-       grpc::StatusCode::INVALID_ARGUMENT},
-      {"too many planners",
-       [](auto* r) {
-         for (int k = 0; k < 5; ++k) r->add_planners(static_cast<v1::Planner>(k));
-       },
-       grpc::StatusCode::INVALID_ARGUMENT},
-      {"unknown format", [](auto* r) { r->set_format(static_cast<v1::ImageFormat>(9)); },
-       grpc::StatusCode::INVALID_ARGUMENT},
-      {"too many iterations drawn", [](auto* r) { r->set_iterations_drawn(201); },
-       grpc::StatusCode::INVALID_ARGUMENT},
-      {"NaN start", [](auto* r) { r->mutable_start()->set_x(std::nan("")); },
-       grpc::StatusCode::INVALID_ARGUMENT},
-      {"negative robot radius", [](auto* r) { r->set_robot_radius(-1); },
-       grpc::StatusCode::INVALID_ARGUMENT},
-      // Checked against the map on the worker (core's ResolveDpOptions).
-      {"window over 15", [](auto* r) { r->set_window(16); }, grpc::StatusCode::INVALID_ARGUMENT},
-      {"cell larger than the map", [](auto* r) { r->set_cell_size(1e6); },
-       grpc::StatusCode::INVALID_ARGUMENT},
-  };
-  for (const Case& c : cases) {
-    v1::RenderPathRequest req = WallRequest();
-    c.change(&req);
-    v1::RenderPathResponse resp;
-    const grpc::Status s = Render(req, &resp);
-    EXPECT_EQ(s.error_code(), c.code) << c.what << ": " << s.error_message();
-    EXPECT_FALSE(s.error_message().empty()) << c.what;
-  }
+// A bad RenderPath request: `change` applied to the wall request.
+struct BadRender {
+  const char* what;
+  std::function<void(v1::RenderPathRequest*)> change;
+  grpc::StatusCode code;
+};
+
+void PrintTo(const BadRender& c, std::ostream* os) { *os << c.what; }
+
+class ServerRenderBadRequests : public ServerRenderPathTest,
+                                public ::testing::WithParamInterface<BadRender> {};
+
+TEST_P(ServerRenderBadRequests, GetTheirCodes) {
+  const BadRender& c = GetParam();
+  v1::RenderPathRequest req = WallRequest();
+  c.change(&req);
+  v1::RenderPathResponse resp;
+  const grpc::Status s = Render(req, &resp);
+  EXPECT_EQ(s.error_code(), c.code) << c.what << ": " << s.error_message();
+  EXPECT_FALSE(s.error_message().empty()) << c.what;
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, ServerRenderBadRequests,
+    ::testing::ValuesIn(std::vector<BadRender>{
+        {"unknown map id", [](auto* r) { r->set_map_id("m_0123456789abcdef0123456789abcdef"); },
+         grpc::StatusCode::NOT_FOUND},
+        {"malformed map id", [](auto* r) { r->set_map_id("world"); },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        {"size too small", [](auto* r) { r->set_size_px(8); }, grpc::StatusCode::INVALID_ARGUMENT},
+        {"size too large", [](auto* r) { r->set_size_px(5000); },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        {"unknown planner", [](auto* r) { r->add_planners(static_cast<v1::Planner>(42)); },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        {"planner twice",
+         [](auto* r) {
+           r->add_planners(v1::PLANNER_DP);
+           r->add_planners(v1::PLANNER_DP);
+         },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        {"too many planners",
+         [](auto* r) {
+           for (int k = 0; k < 5; ++k) r->add_planners(static_cast<v1::Planner>(k));
+         },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        {"unknown format", [](auto* r) { r->set_format(static_cast<v1::ImageFormat>(9)); },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        {"too many iterations drawn", [](auto* r) { r->set_iterations_drawn(201); },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        {"NaN start", [](auto* r) { r->mutable_start()->set_x(std::nan("")); },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        {"negative robot radius", [](auto* r) { r->set_robot_radius(-1); },
+         grpc::StatusCode::INVALID_ARGUMENT},
+        // Checked against the map on the worker (core's ResolveDpOptions).
+        {"window over 15", [](auto* r) { r->set_window(16); }, grpc::StatusCode::INVALID_ARGUMENT},
+        {"cell larger than the map", [](auto* r) { r->set_cell_size(1e6); },
+         grpc::StatusCode::INVALID_ARGUMENT},
+    }),
+    [](const ::testing::TestParamInfo<BadRender>& info) {
+      return ::dpnav::testing::ParamTestName(info.param.what);
+    });
 
 TEST_F(ServerRenderPathTest, StartOutsideTheMapIsAnOutcomeAndStillDrawn) {
   // The status table: START_OUTSIDE_MAP is a planning outcome (RPC OK), here
