@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <variant>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -416,6 +417,56 @@ std::optional<Vec2> RandomFreePoint(const Map& map, std::mt19937_64& rng) {
     if (BrutePointFree(map, p)) return p;
   }
   return std::nullopt;
+}
+
+BruteShortestPaths::BruteShortestPaths(const Map& map) : map_(map) {
+  if (const auto* w = std::get_if<RectWorld>(&map)) {
+    for (const Box& b : w->obstacles) {
+      for (const Vec2& c : {b.min, Vec2(b.max.x(), b.min.y()), b.max, Vec2(b.min.x(), b.max.y())})
+        Add(c);
+    }
+  } else {
+    const auto& g = std::get<OccupancyGrid>(map);
+    for (int j = 0; j <= g.height; ++j)
+      for (int i = 0; i <= g.width; ++i) {
+        if (g.Blocked(i - 1, j - 1) || g.Blocked(i, j - 1) || g.Blocked(i - 1, j) ||
+            g.Blocked(i, j)) {
+          Add(g.origin + Vec2(i * g.resolution, j * g.resolution));
+        }
+      }
+  }
+  const size_t n = pts_.size();
+  vis_.assign(n * n, 0);
+  for (size_t a = 0; a < n; ++a)
+    for (size_t b = a + 1; b < n; ++b)
+      vis_[a * n + b] = vis_[b * n + a] = BruteSegmentFree(map_, pts_[a], pts_[b]);
+}
+
+double BruteShortestPaths::Length(const Vec2& s, const Vec2& t) const {
+  if (!BrutePointFree(map_, s) || !BrutePointFree(map_, t)) return -1;
+  if (BruteSegmentFree(map_, s, t)) return (t - s).norm();
+  const size_t n = pts_.size();
+  std::vector<double> dist(n, INFINITY);
+  std::vector<char> done(n, 0);
+  for (size_t k = 0; k < n; ++k)
+    if (BruteSegmentFree(map_, s, pts_[k])) dist[k] = (pts_[k] - s).norm();
+  double best = INFINITY;
+  for (size_t it = 0; it < n; ++it) {
+    size_t v = n;
+    for (size_t k = 0; k < n; ++k)
+      if (!done[k] && dist[k] < INFINITY && (v == n || dist[k] < dist[v])) v = k;
+    if (v == n) break;
+    done[v] = 1;
+    if (BruteSegmentFree(map_, pts_[v], t)) best = std::min(best, dist[v] + (t - pts_[v]).norm());
+    for (size_t w = 0; w < n; ++w)
+      if (vis_[v * n + w]) dist[w] = std::min(dist[w], dist[v] + (pts_[w] - pts_[v]).norm());
+  }
+  return best < INFINITY ? best : -1;
+}
+
+void BruteShortestPaths::Add(const Vec2& p) {
+  if (!BrutePointFree(map_, p)) return;
+  if (std::find(pts_.begin(), pts_.end(), p) == pts_.end()) pts_.push_back(p);
 }
 
 }  // namespace dpnav::testing

@@ -1,7 +1,8 @@
 // Test oracles that do not use core/collision.cc: an independent, exact
 // implementation of the collision semantics of core/collision.h, a path
-// validator built on it, grid connectivity by BFS, and seeded generators of
-// random rectangle worlds, grids and free points for property tests.
+// validator built on it, shortest path lengths by an unpruned search over
+// every corner, grid connectivity by BFS, and seeded generators of random
+// rectangle worlds, grids and free points for property tests.
 //
 // The semantics re-implemented here: a point is free when it lies in the
 // map's closed bounds and not in an obstacle's open interior; a segment is
@@ -24,6 +25,7 @@
 #include <cstdint>
 #include <optional>
 #include <random>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "core/planning/geometry.h"
@@ -47,6 +49,26 @@ absl::Status IsValidPath(const Map& map, const Polyline& path);
 // edge-adjacent free cells; each point joins the free cells whose closure
 // holds it). False when either point is not free.
 bool GridConnected(const OccupancyGrid& grid, const Vec2& a, const Vec2& b);
+
+// The length of the shortest free path between two points, by brute force:
+// every obstacle corner that is a free point (grids: every free vertex
+// touching a blocked cell) is a node, every pair of nodes and the ends are
+// tested with BruteSegmentFree, Dijkstra. No tangency or other pruning, so
+// it shares nothing with core/visibility_graph.cc. O(n^2) segment tests when
+// built; for small maps. Keeps a reference to `map`, which must outlive it.
+class BruteShortestPaths {
+ public:
+  explicit BruteShortestPaths(const Map& map);
+
+  // -1 when there is no free path (or an end is not free).
+  double Length(const Vec2& s, const Vec2& t) const;
+
+ private:
+  void Add(const Vec2& p);
+  const Map& map_;
+  std::vector<Vec2> pts_;
+  std::vector<char> vis_;
+};
 
 struct RandomRectOptions {
   double min_size = 20, max_size = 100;  // The world's width and height.

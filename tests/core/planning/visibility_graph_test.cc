@@ -386,65 +386,8 @@ TEST(VisibilityTangentTest, MatchesTheBitangentRuleForOneBox) {
 // (grids: every free vertex touching a blocked cell) is a node, every pair
 // tested with the brute-force segment test, Dijkstra.
 
-class Oracle {
- public:
-  explicit Oracle(const Map& map) : map_(map) {
-    if (const auto* w = std::get_if<RectWorld>(&map)) {
-      for (const Box& b : w->obstacles) {
-        for (const Vec2& c : {b.min, Vec2(b.max.x(), b.min.y()), b.max, Vec2(b.min.x(), b.max.y())})
-          Add(c);
-      }
-    } else {
-      const auto& g = std::get<OccupancyGrid>(map);
-      for (int j = 0; j <= g.height; ++j)
-        for (int i = 0; i <= g.width; ++i) {
-          if (g.Blocked(i - 1, j - 1) || g.Blocked(i, j - 1) || g.Blocked(i - 1, j) ||
-              g.Blocked(i, j)) {
-            Add(g.origin + Vec2(i * g.resolution, j * g.resolution));
-          }
-        }
-    }
-    const size_t n = pts_.size();
-    vis_.assign(n * n, 0);
-    for (size_t a = 0; a < n; ++a)
-      for (size_t b = a + 1; b < n; ++b)
-        vis_[a * n + b] = vis_[b * n + a] = BruteSegmentFree(map_, pts_[a], pts_[b]);
-  }
-
-  // -1 when there is no path.
-  double Length(const Vec2& s, const Vec2& t) const {
-    if (BruteSegmentFree(map_, s, t)) return (t - s).norm();
-    const size_t n = pts_.size();
-    std::vector<double> dist(n, INFINITY);
-    std::vector<char> done(n, 0);
-    for (size_t k = 0; k < n; ++k)
-      if (BruteSegmentFree(map_, s, pts_[k])) dist[k] = (pts_[k] - s).norm();
-    double best = INFINITY;
-    for (size_t it = 0; it < n; ++it) {
-      size_t v = n;
-      for (size_t k = 0; k < n; ++k)
-        if (!done[k] && dist[k] < INFINITY && (v == n || dist[k] < dist[v])) v = k;
-      if (v == n) break;
-      done[v] = 1;
-      if (BruteSegmentFree(map_, pts_[v], t)) best = std::min(best, dist[v] + (t - pts_[v]).norm());
-      for (size_t w = 0; w < n; ++w)
-        if (vis_[v * n + w]) dist[w] = std::min(dist[w], dist[v] + (pts_[w] - pts_[v]).norm());
-    }
-    return best < INFINITY ? best : -1;
-  }
-
- private:
-  void Add(const Vec2& p) {
-    if (!testing::BrutePointFree(map_, p)) return;
-    if (std::find(pts_.begin(), pts_.end(), p) == pts_.end()) pts_.push_back(p);
-  }
-  const Map& map_;
-  std::vector<Vec2> pts_;
-  std::vector<char> vis_;
-};
-
 void CompareWithOracle(const Map& map, uint64_t seed, int queries) {
-  const Oracle oracle(map);
+  const testing::BruteShortestPaths oracle(map);
   auto checker = MakeCollisionChecker(map);
   auto graph = VisibilityGraph::Build(map, *checker);
   ASSERT_TRUE(graph.ok()) << graph.status();
