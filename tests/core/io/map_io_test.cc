@@ -1,6 +1,6 @@
-// Tests of the map readers (core/map_io.h, core/internal/pgm.h): hand-made
-// inputs with known cells, malformed inputs of every kind, and every map in
-// ../shared.
+// Tests of the map readers (core/io/map_io.h): hand-made inputs with known
+// cells, malformed inputs of every kind, and every map in ../shared. The PGM
+// reader itself is tested directly in pgm_test.cc.
 #include "core/io/map_io.h"
 
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include "core/io/internal/pgm.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "testing/param_name.h"
 #include "testing/test_support.h"
 
 namespace dpnav {
@@ -97,36 +98,47 @@ struct BadCase {
   absl::StatusCode code;
 };
 
-TEST(RectWorldJson, RejectsMalformed) {
-  const std::vector<BadCase> cases = {
-      {"empty", "", absl::StatusCode::kInvalidArgument},
-      {"not json", "hello", absl::StatusCode::kInvalidArgument},
-      {"truncated", R"({"width": 10, "height": )", absl::StatusCode::kInvalidArgument},
-      {"array", "[1, 2]", absl::StatusCode::kInvalidArgument},
-      {"unknown field", R"({"width": 10, "height": 10, "colour": 1})",
-       absl::StatusCode::kInvalidArgument},
-      {"wrong type", R"({"width": "wide", "height": 10})", absl::StatusCode::kInvalidArgument},
-      {"zero size", R"({"width": 0, "height": 10})", absl::StatusCode::kInvalidArgument},
-      {"negative size", R"({"width": -5, "height": 10})", absl::StatusCode::kInvalidArgument},
-      {"missing height", R"({"width": 10})", absl::StatusCode::kInvalidArgument},
-      {"NaN width", R"({"width": "NaN", "height": 10})", absl::StatusCode::kInvalidArgument},
-      {"infinite height", R"({"width": 10, "height": "Infinity"})",
-       absl::StatusCode::kInvalidArgument},
-      {"NaN obstacle",
-       R"({"width": 10, "height": 10, "obstacles": [{"min_x": "NaN", "max_x": 1, "max_y": 1}]})",
-       absl::StatusCode::kInvalidArgument},
-      {"inverted obstacle",
-       R"({"width": 10, "height": 10, "obstacles": [{"min_x": 5, "max_x": 1, "max_y": 1}]})",
-       absl::StatusCode::kInvalidArgument},
-      {"huge coordinate", R"({"width": 1e300, "height": 10})", absl::StatusCode::kInvalidArgument},
-  };
-  for (const BadCase& c : cases) {
-    auto w = ParseRectWorldJson(c.input);
-    EXPECT_FALSE(w.ok()) << c.name;
-    EXPECT_EQ(w.status().code(), c.code) << c.name << ": " << w.status();
-    EXPECT_FALSE(w.status().message().empty()) << c.name;
-  }
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
+using C = absl::StatusCode;
+
+std::string RowName(const ::testing::TestParamInfo<BadCase>& info) {
+  return testing::ParamTestName(info.param.name);
 }
+
+class RectWorldJsonRejects : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(RectWorldJsonRejects, Malformed) {
+  const BadCase& c = GetParam();
+  auto w = ParseRectWorldJson(c.input);
+  EXPECT_FALSE(w.ok()) << c.name;
+  EXPECT_EQ(w.status().code(), c.code) << c.name << ": " << w.status();
+  EXPECT_FALSE(w.status().message().empty()) << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, RectWorldJsonRejects,
+    ::testing::ValuesIn(std::vector<BadCase>{
+        {"empty", "", C::kInvalidArgument},
+        {"not json", "hello", C::kInvalidArgument},
+        {"truncated", R"({"width": 10, "height": )", C::kInvalidArgument},
+        {"array", "[1, 2]", C::kInvalidArgument},
+        {"unknown field", R"({"width": 10, "height": 10, "colour": 1})", C::kInvalidArgument},
+        {"wrong type", R"({"width": "wide", "height": 10})", C::kInvalidArgument},
+        {"zero size", R"({"width": 0, "height": 10})", C::kInvalidArgument},
+        {"negative size", R"({"width": -5, "height": 10})", C::kInvalidArgument},
+        {"missing height", R"({"width": 10})", C::kInvalidArgument},
+        {"NaN width", R"({"width": "NaN", "height": 10})", C::kInvalidArgument},
+        {"infinite height", R"({"width": 10, "height": "Infinity"})", C::kInvalidArgument},
+        {"NaN obstacle",
+         R"({"width": 10, "height": 10, "obstacles": [{"min_x": "NaN", "max_x": 1, "max_y": 1}]})",
+         C::kInvalidArgument},
+        {"inverted obstacle",
+         R"({"width": 10, "height": 10, "obstacles": [{"min_x": 5, "max_x": 1, "max_y": 1}]})",
+         C::kInvalidArgument},
+        {"huge coordinate", R"({"width": 1e300, "height": 10})", C::kInvalidArgument},
+    }),
+    RowName);
 
 TEST(RectWorldJson, RejectsTooManyObstacles) {
   std::string json = R"({"width": 10, "height": 10, "obstacles": [)";
@@ -167,36 +179,41 @@ TEST(MovingAi, AcceptsCrlfWidthFirstAndTrailingBlankLines) {
   EXPECT_EQ(g->blocked, (std::vector<uint8_t>{0, 1, 0}));
 }
 
-TEST(MovingAi, RejectsMalformed) {
-  using C = absl::StatusCode;
-  const std::vector<BadCase> cases = {
-      {"empty", "", C::kInvalidArgument},
-      {"no type", "height 1\nwidth 1\nmap\n.\n", C::kInvalidArgument},
-      {"bad type", "type hex\nheight 1\nwidth 1\nmap\n.\n", C::kInvalidArgument},
-      {"no map line", "type octile\nheight 1\nwidth 1\n.\n", C::kInvalidArgument},
-      {"unknown key", "type octile\ndepth 1\nheight 1\nwidth 1\nmap\n.\n", C::kInvalidArgument},
-      {"duplicate key", "type octile\nheight 1\nheight 1\nwidth 1\nmap\n.\n", C::kInvalidArgument},
-      {"missing width", "type octile\nheight 1\nmap\n.\n", C::kInvalidArgument},
-      {"zero height", "type octile\nheight 0\nwidth 1\nmap\n", C::kInvalidArgument},
-      {"negative width", "type octile\nheight 1\nwidth -3\nmap\n...\n", C::kInvalidArgument},
-      {"non-integer", "type octile\nheight 1.5\nwidth 1\nmap\n.\n", C::kInvalidArgument},
-      {"overflowing integer", "type octile\nheight 99999999999999999999999\nwidth 1\nmap\n",
-       C::kInvalidArgument},
-      {"short row", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n", C::kInvalidArgument},
-      {"long row", "type octile\nheight 2\nwidth 3\nmap\n...\n....\n", C::kInvalidArgument},
-      {"missing rows", "type octile\nheight 3\nwidth 3\nmap\n...\n...\n", C::kInvalidArgument},
-      {"extra rows", "type octile\nheight 1\nwidth 3\nmap\n...\n...\n", C::kInvalidArgument},
-      {"1e9 x 1e9", "type octile\nheight 1000000000\nwidth 1000000000\nmap\n",
-       C::kResourceExhausted},
-      {"product over limit", "type octile\nheight 65536\nwidth 65536\nmap\n",
-       C::kResourceExhausted},
-  };
-  for (const BadCase& c : cases) {
-    auto g = ParseMovingAiMap(c.input, "bad");
-    EXPECT_FALSE(g.ok()) << c.name;
-    EXPECT_EQ(g.status().code(), c.code) << c.name << ": " << g.status();
-  }
+class MovingAiRejects : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(MovingAiRejects, Malformed) {
+  const BadCase& c = GetParam();
+  auto g = ParseMovingAiMap(c.input, "bad");
+  EXPECT_FALSE(g.ok()) << c.name;
+  EXPECT_EQ(g.status().code(), c.code) << c.name << ": " << g.status();
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, MovingAiRejects,
+    ::testing::ValuesIn(std::vector<BadCase>{
+        {"empty", "", C::kInvalidArgument},
+        {"no type", "height 1\nwidth 1\nmap\n.\n", C::kInvalidArgument},
+        {"bad type", "type hex\nheight 1\nwidth 1\nmap\n.\n", C::kInvalidArgument},
+        {"no map line", "type octile\nheight 1\nwidth 1\n.\n", C::kInvalidArgument},
+        {"unknown key", "type octile\ndepth 1\nheight 1\nwidth 1\nmap\n.\n", C::kInvalidArgument},
+        {"duplicate key", "type octile\nheight 1\nheight 1\nwidth 1\nmap\n.\n",
+         C::kInvalidArgument},
+        {"missing width", "type octile\nheight 1\nmap\n.\n", C::kInvalidArgument},
+        {"zero height", "type octile\nheight 0\nwidth 1\nmap\n", C::kInvalidArgument},
+        {"negative width", "type octile\nheight 1\nwidth -3\nmap\n...\n", C::kInvalidArgument},
+        {"non-integer", "type octile\nheight 1.5\nwidth 1\nmap\n.\n", C::kInvalidArgument},
+        {"overflowing integer", "type octile\nheight 99999999999999999999999\nwidth 1\nmap\n",
+         C::kInvalidArgument},
+        {"short row", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n", C::kInvalidArgument},
+        {"long row", "type octile\nheight 2\nwidth 3\nmap\n...\n....\n", C::kInvalidArgument},
+        {"missing rows", "type octile\nheight 3\nwidth 3\nmap\n...\n...\n", C::kInvalidArgument},
+        {"extra rows", "type octile\nheight 1\nwidth 3\nmap\n...\n...\n", C::kInvalidArgument},
+        {"1e9 x 1e9", "type octile\nheight 1000000000\nwidth 1000000000\nmap\n",
+         C::kResourceExhausted},
+        {"product over limit", "type octile\nheight 65536\nwidth 65536\nmap\n",
+         C::kResourceExhausted},
+    }),
+    RowName);
 
 TEST(MovingAi, HugeHeaderWithTinyBodyIsRejectedBeforeAllocating) {
   // Within the cell limit but far more cells than bytes: refused up front
@@ -204,57 +221,6 @@ TEST(MovingAi, HugeHeaderWithTinyBodyIsRejectedBeforeAllocating) {
   auto g = ParseMovingAiMap("type octile\nheight 8192\nwidth 8192\nmap\n..\n", "bad");
   EXPECT_EQ(g.status().code(), absl::StatusCode::kInvalidArgument) << g.status();
   EXPECT_THAT(g.status().message(), HasSubstr("truncated"));
-}
-
-// ---- PGM ------------------------------------------------------------------------
-
-TEST(Pgm, ReadsP5P2And16Bit) {
-  auto a = io_internal::ParsePgm(TinyP5(), kMaxGridCells);
-  ASSERT_TRUE(a.ok()) << a.status();
-  EXPECT_EQ(a->width, 3);
-  EXPECT_EQ(a->height, 2);
-  EXPECT_EQ(a->maxval, 255);
-  EXPECT_EQ(a->pixels, (std::vector<uint16_t>{0, 255, 205, 255, 255, 0}));
-
-  auto b = io_internal::ParsePgm("P2\n# c\n3 2 # inline\n255\n0 255 205\n255 255 0\n", kMaxGridCells);
-  ASSERT_TRUE(b.ok()) << b.status();
-  EXPECT_EQ(b->pixels, a->pixels);
-
-  std::string s16 = "P5 2 1 65535\n";
-  for (int v : {0x12, 0x34, 0xff, 0xff}) s16.push_back(static_cast<char>(v));
-  auto c = io_internal::ParsePgm(s16, kMaxGridCells);
-  ASSERT_TRUE(c.ok()) << c.status();
-  EXPECT_EQ(c->maxval, 65535);
-  EXPECT_EQ(c->pixels, (std::vector<uint16_t>{0x1234, 0xffff}));
-}
-
-TEST(Pgm, RejectsMalformed) {
-  using C = absl::StatusCode;
-  const std::vector<BadCase> cases = {
-      {"empty", "", C::kInvalidArgument},
-      {"bad magic", "P6\n1 1\n255\n\x01\x02\x03", C::kInvalidArgument},
-      {"PNG", "\x89PNG\r\n", C::kInvalidArgument},
-      {"magic glued", "P55 1 1 255\n.", C::kInvalidArgument},
-      {"no size", "P5\n", C::kInvalidArgument},
-      {"zero width", "P5\n0 1\n255\n", C::kInvalidArgument},
-      {"negative height", "P5\n1 -1\n255\n.", C::kInvalidArgument},
-      {"maxval 0", "P5\n1 1\n0\n\x00", C::kInvalidArgument},
-      {"maxval too big", "P5\n1 1\n65536\n\x00\x00", C::kInvalidArgument},
-      {"truncated data", "P5\n4 4\n255\n\x01\x02\x03", C::kInvalidArgument},
-      {"truncated 16-bit", "P5\n2 1\n1000\n\x01\x02\x03", C::kInvalidArgument},
-      {"no byte after maxval", "P5\n1 1\n255", C::kInvalidArgument},
-      {"value above maxval", std::string("P5\n1 1\n100\n\xc8", 12), C::kInvalidArgument},
-      {"P2 value above maxval", "P2\n1 1\n100\n200\n", C::kInvalidArgument},
-      {"P2 truncated", "P2\n3 1\n255\n1 2\n", C::kInvalidArgument},
-      {"P2 garbage", "P2\n2 1\n255\n1 x\n", C::kInvalidArgument},
-      {"1e9 x 1e9", "P5\n1000000000 1000000000\n255\n", C::kResourceExhausted},
-      {"overflowing width", "P5\n99999999999999999999 1\n255\n", C::kInvalidArgument},
-  };
-  for (const BadCase& c : cases) {
-    auto img = io_internal::ParsePgm(c.input, kMaxGridCells);
-    EXPECT_FALSE(img.ok()) << c.name;
-    EXPECT_EQ(img.status().code(), c.code) << c.name << ": " << img.status();
-  }
 }
 
 // ---- ROS ------------------------------------------------------------------------
@@ -312,46 +278,54 @@ TEST(RosMap, NegateScaleRawAnd16Bit) {
   EXPECT_EQ(w->blocked, (std::vector<uint8_t>{1, 0, 1}));  // 0.5 is unknown.
 }
 
-TEST(RosMap, RejectsMalformedYaml) {
-  using C = absl::StatusCode;
+class RosMapRejectsYaml : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(RosMapRejectsYaml, Malformed) {
+  const BadCase& c = GetParam();
   const std::string pgm = TinyP5();
-  const std::vector<BadCase> cases = {
-      {"empty", "", C::kInvalidArgument},
-      {"not a mapping", "- 1\n- 2\n", C::kInvalidArgument},
-      {"syntax error", "image: [unclosed\n", C::kInvalidArgument},
-      {"missing image", "resolution: 1\norigin: [0, 0, 0]\n", C::kInvalidArgument},
-      {"empty image", "image: ''\nresolution: 1\norigin: [0, 0, 0]\n", C::kInvalidArgument},
-      {"image list", "image: [a]\nresolution: 1\norigin: [0, 0, 0]\n", C::kInvalidArgument},
-      {"missing resolution", "image: a.pgm\norigin: [0, 0, 0]\n", C::kInvalidArgument},
-      {"zero resolution", "image: a.pgm\nresolution: 0\norigin: [0, 0, 0]\n", C::kInvalidArgument},
-      {"negative resolution", "image: a.pgm\nresolution: -0.05\norigin: [0, 0, 0]\n",
-       C::kInvalidArgument},
-      {"NaN resolution", "image: a.pgm\nresolution: .nan\norigin: [0, 0, 0]\n",
-       C::kInvalidArgument},
-      {"text resolution", "image: a.pgm\nresolution: fine\norigin: [0, 0, 0]\n",
-       C::kInvalidArgument},
-      {"missing origin", "image: a.pgm\nresolution: 1\n", C::kInvalidArgument},
-      {"short origin", "image: a.pgm\nresolution: 1\norigin: [0]\n", C::kInvalidArgument},
-      {"infinite origin", "image: a.pgm\nresolution: 1\norigin: [.inf, 0, 0]\n",
-       C::kInvalidArgument},
-      {"rotated origin", "image: a.pgm\nresolution: 1\norigin: [0, 0, 0.5]\n", C::kInvalidArgument},
-      {"unknown mode", "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: fuzzy\n",
-       C::kInvalidArgument},
-      {"bad negate", "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 2\n",
-       C::kInvalidArgument},
-      {"inverted thresholds",
-       "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nfree_thresh: 0.9\noccupied_thresh: 0.1\n",
-       C::kInvalidArgument},
-      {"threshold above 1", "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 2\n",
-       C::kInvalidArgument},
-      {"huge extent", "image: a.pgm\nresolution: 1e300\norigin: [0, 0, 0]\n", C::kInvalidArgument},
-  };
-  for (const BadCase& c : cases) {
-    auto g = ParseRosMap(c.input, pgm, {}, "bad");
-    EXPECT_FALSE(g.ok()) << c.name;
-    EXPECT_EQ(g.status().code(), c.code) << c.name << ": " << g.status();
-  }
+  auto g = ParseRosMap(c.input, pgm, {}, "bad");
+  EXPECT_FALSE(g.ok()) << c.name;
+  EXPECT_EQ(g.status().code(), c.code) << c.name << ": " << g.status();
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Rows, RosMapRejectsYaml,
+    ::testing::ValuesIn(std::vector<BadCase>{
+        {"empty", "", C::kInvalidArgument},
+        {"not a mapping", "- 1\n- 2\n", C::kInvalidArgument},
+        {"syntax error", "image: [unclosed\n", C::kInvalidArgument},
+        {"missing image", "resolution: 1\norigin: [0, 0, 0]\n", C::kInvalidArgument},
+        {"empty image", "image: ''\nresolution: 1\norigin: [0, 0, 0]\n", C::kInvalidArgument},
+        {"image list", "image: [a]\nresolution: 1\norigin: [0, 0, 0]\n", C::kInvalidArgument},
+        {"missing resolution", "image: a.pgm\norigin: [0, 0, 0]\n", C::kInvalidArgument},
+        {"zero resolution", "image: a.pgm\nresolution: 0\norigin: [0, 0, 0]\n",
+         C::kInvalidArgument},
+        {"negative resolution", "image: a.pgm\nresolution: -0.05\norigin: [0, 0, 0]\n",
+         C::kInvalidArgument},
+        {"NaN resolution", "image: a.pgm\nresolution: .nan\norigin: [0, 0, 0]\n",
+         C::kInvalidArgument},
+        {"text resolution", "image: a.pgm\nresolution: fine\norigin: [0, 0, 0]\n",
+         C::kInvalidArgument},
+        {"missing origin", "image: a.pgm\nresolution: 1\n", C::kInvalidArgument},
+        {"short origin", "image: a.pgm\nresolution: 1\norigin: [0]\n", C::kInvalidArgument},
+        {"infinite origin", "image: a.pgm\nresolution: 1\norigin: [.inf, 0, 0]\n",
+         C::kInvalidArgument},
+        {"rotated origin", "image: a.pgm\nresolution: 1\norigin: [0, 0, 0.5]\n",
+         C::kInvalidArgument},
+        {"unknown mode", "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nmode: fuzzy\n",
+         C::kInvalidArgument},
+        {"bad negate", "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 2\n",
+         C::kInvalidArgument},
+        {"inverted thresholds",
+         "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\nfree_thresh: 0.9\noccupied_thresh: 0.1\n",
+         C::kInvalidArgument},
+        {"threshold above 1",
+         "image: a.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 2\n",
+         C::kInvalidArgument},
+        {"huge extent", "image: a.pgm\nresolution: 1e300\norigin: [0, 0, 0]\n",
+         C::kInvalidArgument},
+    }),
+    RowName);
 
 TEST(RosMap, RejectsBadImage) {
   EXPECT_EQ(ParseRosMap(kTinyYaml, "P5\n3 2\n255\n\x01", {}, "t").status().code(),

@@ -8,6 +8,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "testing/param_name.h"
 #include "testing/test_support.h"
 
 namespace dpnav {
@@ -46,26 +47,40 @@ TEST(Scenario, ParsesTabsSpacesVersionsAndCrlf) {
   EXPECT_TRUE(empty->empty());
 }
 
-TEST(Scenario, RejectsMalformedLines) {
-  const std::vector<std::pair<const char*, std::string>> cases = {
-      {"version 2", "version 2\n"},
-      {"version text", "version one\n"},
-      {"late version", "0 m 1 1 0 0 0 0 0\nversion 1\n"},
-      {"too few fields", "0 m 1 1 0 0 0 0\n"},
-      {"too many fields", "0 m 1 1 0 0 0 0 0 0\n"},
-      {"bucket not integer", "x m 1 1 0 0 0 0 0\n"},
-      {"coordinate not number", "0 m 1 1 a 0 0 0 0\n"},
-      {"NaN coordinate", "0 m 1 1 nan 0 0 0 0\n"},
-      {"infinite coordinate", "0 m 1 1 0 inf 0 0 0\n"},
-      {"infinite optimal", "0 m 1 1 0 0 0 0 -inf\n"},
-      {"comma separated", "0,m,1,1,0,0,0,0,0\n"},
-  };
-  for (const auto& [name, text] : cases) {
-    auto s = ParseScenario(text);
-    EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument) << name << ": " << s.status();
-    EXPECT_THAT(s.status().message(), HasSubstr("line")) << name;
-  }
+// A malformed scenario: its name and its text.
+struct BadScenario {
+  const char* name;
+  std::string text;
+};
+
+void PrintTo(const BadScenario& c, std::ostream* os) { *os << c.name; }
+
+class ScenarioRejects : public ::testing::TestWithParam<BadScenario> {};
+
+TEST_P(ScenarioRejects, MalformedLines) {
+  const auto& [name, text] = GetParam();
+  auto s = ParseScenario(text);
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument) << name << ": " << s.status();
+  EXPECT_THAT(s.status().message(), HasSubstr("line")) << name;
 }
+
+INSTANTIATE_TEST_SUITE_P(Rows, ScenarioRejects,
+                         ::testing::ValuesIn(std::vector<BadScenario>{
+                             {"version 2", "version 2\n"},
+                             {"version text", "version one\n"},
+                             {"late version", "0 m 1 1 0 0 0 0 0\nversion 1\n"},
+                             {"too few fields", "0 m 1 1 0 0 0 0\n"},
+                             {"too many fields", "0 m 1 1 0 0 0 0 0 0\n"},
+                             {"bucket not integer", "x m 1 1 0 0 0 0 0\n"},
+                             {"coordinate not number", "0 m 1 1 a 0 0 0 0\n"},
+                             {"NaN coordinate", "0 m 1 1 nan 0 0 0 0\n"},
+                             {"infinite coordinate", "0 m 1 1 0 inf 0 0 0\n"},
+                             {"infinite optimal", "0 m 1 1 0 0 0 0 -inf\n"},
+                             {"comma separated", "0,m,1,1,0,0,0,0,0\n"},
+                         }),
+                         [](const ::testing::TestParamInfo<BadScenario>& info) {
+                           return testing::ParamTestName(info.param.name);
+                         });
 
 TEST(Scenario, ErrorNamesTheLine) {
   auto s = ParseScenario("version 1\n0 m 1 1 0 0 0 0 0\n\n0 m 1 1 0 0 0 0\n");
