@@ -13,6 +13,7 @@
 #include "gtest/gtest.h"
 #include "tests/server/map_codec_test_util.h"
 #include "tests/server/server_test_util.h"
+#include "tests/testing/param_name.h"
 
 namespace dpnav::server {
 namespace {
@@ -102,79 +103,104 @@ TEST(MapCodec, CanonicalBytesRoundTrip) {
   EXPECT_FALSE(DecodeCanonicalMap("", "x").ok());
 }
 
+// A malformed map or preparation: `mutate` applied to a good map (the wall
+// world, or the raw grid) must make DecodeRegistration fail with `code`.
 struct BadMap {
   const char* what;
   std::function<void(v1::Map*, v1::PrepareOptions*)> mutate;
   absl::StatusCode code;
 };
 
-TEST(MapCodec, MalformedMapsGetTheirCodes) {
-  const double nan = std::nan("");
-  const std::vector<BadMap> cases = {
-      {"no kind", [](v1::Map* m, v1::PrepareOptions*) { m->clear_kind(); },
-       absl::StatusCode::kInvalidArgument},
-      {"NaN width",
-       [=](v1::Map* m, v1::PrepareOptions*) { m->mutable_rect_world()->set_width(nan); },
-       absl::StatusCode::kInvalidArgument},
-      {"zero height",
-       [](v1::Map* m, v1::PrepareOptions*) { m->mutable_rect_world()->set_height(0); },
-       absl::StatusCode::kInvalidArgument},
-      {"negative width",
-       [](v1::Map* m, v1::PrepareOptions*) { m->mutable_rect_world()->set_width(-5); },
-       absl::StatusCode::kInvalidArgument},
-      {"infinite obstacle",
-       [](v1::Map* m, v1::PrepareOptions*) {
-         m->mutable_rect_world()->mutable_obstacles(0)->set_max_x(INFINITY);
-       },
-       absl::StatusCode::kInvalidArgument},
-      {"obstacle min > max",
-       [](v1::Map* m, v1::PrepareOptions*) {
-         m->mutable_rect_world()->mutable_obstacles(0)->set_min_x(70);
-       },
-       absl::StatusCode::kInvalidArgument},
-      {"NaN radius", [=](v1::Map*, v1::PrepareOptions* o) { o->set_robot_radius(nan); },
-       absl::StatusCode::kInvalidArgument},
-      {"negative radius", [](v1::Map*, v1::PrepareOptions* o) { o->set_robot_radius(-1); },
-       absl::StatusCode::kInvalidArgument},
-      {"negative raster", [](v1::Map*, v1::PrepareOptions* o) { o->set_raster_resolution(-1); },
-       absl::StatusCode::kInvalidArgument},
-      {"raster over the cell limit",
-       [](v1::Map*, v1::PrepareOptions* o) { o->set_raster_resolution(1e-4); },
-       absl::StatusCode::kResourceExhausted},
-  };
-  for (const BadMap& c : cases) {
-    v1::Map m = RectWorldMap();
-    v1::PrepareOptions o;
-    c.mutate(&m, &o);
-    auto r = DecodeRegistration(m, o, MapLimits{});
-    EXPECT_EQ(r.status().code(), c.code) << c.what << ": " << r.status();
-    EXPECT_FALSE(r.status().message().empty()) << c.what;
-  }
-  const std::vector<BadMap> grids = {
-      {"zero width", [](v1::Map* m, v1::PrepareOptions*) { m->mutable_grid()->set_width(0); },
-       absl::StatusCode::kInvalidArgument},
-      {"cells short", [](v1::Map* m, v1::PrepareOptions*) { m->mutable_grid()->set_cells("ab"); },
-       absl::StatusCode::kInvalidArgument},
-      {"1e9 x 1e9",
-       [](v1::Map* m, v1::PrepareOptions*) {
-         m->mutable_grid()->set_width(1000000000);
-         m->mutable_grid()->set_height(1000000000);
-       },
-       absl::StatusCode::kResourceExhausted},
-      {"zero resolution",
-       [](v1::Map* m, v1::PrepareOptions*) { m->mutable_grid()->set_resolution(0); },
-       absl::StatusCode::kInvalidArgument},
-      {"NaN origin",
-       [=](v1::Map* m, v1::PrepareOptions*) { m->mutable_grid()->mutable_origin()->set_x(nan); },
-       absl::StatusCode::kInvalidArgument},
-  };
-  for (const BadMap& c : grids) {
-    v1::Map m = GridMap();
-    v1::PrepareOptions o;
-    c.mutate(&m, &o);
-    auto r = DecodeRegistration(m, o, MapLimits{});
-    EXPECT_EQ(r.status().code(), c.code) << c.what << ": " << r.status();
-  }
+void PrintTo(const BadMap& c, std::ostream* os) { *os << c.what; }
+
+const double kNan = std::nan("");
+
+std::string RowName(const ::testing::TestParamInfo<BadMap>& info) {
+  return ::dpnav::testing::ParamTestName(info.param.what);
+}
+
+class MalformedRectWorld : public ::testing::TestWithParam<BadMap> {};
+
+TEST_P(MalformedRectWorld, GetsItsCode) {
+  const BadMap& c = GetParam();
+  v1::Map m = RectWorldMap();
+  v1::PrepareOptions o;
+  c.mutate(&m, &o);
+  auto r = DecodeRegistration(m, o, MapLimits{});
+  EXPECT_EQ(r.status().code(), c.code) << c.what << ": " << r.status();
+  EXPECT_FALSE(r.status().message().empty()) << c.what;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    MapCodec, MalformedRectWorld,
+    ::testing::ValuesIn(std::vector<BadMap>{
+        {"no kind", [](v1::Map* m, v1::PrepareOptions*) { m->clear_kind(); },
+         absl::StatusCode::kInvalidArgument},
+        {"NaN width",
+         [](v1::Map* m, v1::PrepareOptions*) { m->mutable_rect_world()->set_width(kNan); },
+         absl::StatusCode::kInvalidArgument},
+        {"zero height",
+         [](v1::Map* m, v1::PrepareOptions*) { m->mutable_rect_world()->set_height(0); },
+         absl::StatusCode::kInvalidArgument},
+        {"negative width",
+         [](v1::Map* m, v1::PrepareOptions*) { m->mutable_rect_world()->set_width(-5); },
+         absl::StatusCode::kInvalidArgument},
+        {"infinite obstacle",
+         [](v1::Map* m, v1::PrepareOptions*) {
+           m->mutable_rect_world()->mutable_obstacles(0)->set_max_x(INFINITY);
+         },
+         absl::StatusCode::kInvalidArgument},
+        {"obstacle min > max",
+         [](v1::Map* m, v1::PrepareOptions*) {
+           m->mutable_rect_world()->mutable_obstacles(0)->set_min_x(70);
+         },
+         absl::StatusCode::kInvalidArgument},
+        {"NaN radius", [](v1::Map*, v1::PrepareOptions* o) { o->set_robot_radius(kNan); },
+         absl::StatusCode::kInvalidArgument},
+        {"negative radius", [](v1::Map*, v1::PrepareOptions* o) { o->set_robot_radius(-1); },
+         absl::StatusCode::kInvalidArgument},
+        {"negative raster", [](v1::Map*, v1::PrepareOptions* o) { o->set_raster_resolution(-1); },
+         absl::StatusCode::kInvalidArgument},
+        {"raster over the cell limit",
+         [](v1::Map*, v1::PrepareOptions* o) { o->set_raster_resolution(1e-4); },
+         absl::StatusCode::kResourceExhausted},
+    }),
+    RowName);
+
+class MalformedGrid : public ::testing::TestWithParam<BadMap> {};
+
+TEST_P(MalformedGrid, GetsItsCode) {
+  const BadMap& c = GetParam();
+  v1::Map m = GridMap();
+  v1::PrepareOptions o;
+  c.mutate(&m, &o);
+  auto r = DecodeRegistration(m, o, MapLimits{});
+  EXPECT_EQ(r.status().code(), c.code) << c.what << ": " << r.status();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    MapCodec, MalformedGrid,
+    ::testing::ValuesIn(std::vector<BadMap>{
+        {"zero width", [](v1::Map* m, v1::PrepareOptions*) { m->mutable_grid()->set_width(0); },
+         absl::StatusCode::kInvalidArgument},
+        {"cells short", [](v1::Map* m, v1::PrepareOptions*) { m->mutable_grid()->set_cells("ab"); },
+         absl::StatusCode::kInvalidArgument},
+        {"1e9 x 1e9",
+         [](v1::Map* m, v1::PrepareOptions*) {
+           m->mutable_grid()->set_width(1000000000);
+           m->mutable_grid()->set_height(1000000000);
+         },
+         absl::StatusCode::kResourceExhausted},
+        {"zero resolution",
+         [](v1::Map* m, v1::PrepareOptions*) { m->mutable_grid()->set_resolution(0); },
+         absl::StatusCode::kInvalidArgument},
+        {"NaN origin",
+         [](v1::Map* m, v1::PrepareOptions*) { m->mutable_grid()->mutable_origin()->set_x(kNan); },
+         absl::StatusCode::kInvalidArgument},
+    }),
+    RowName);
+
+TEST(MapCodec, MalformedEncodedMapsAndLimitsGetTheirCodes) {
   // Encoded: unknown format, empty data, truncated PGM, missing image key.
   v1::Map e = RosMap();
   e.mutable_encoded()->set_format(static_cast<v1::EncodedMap::Format>(42));

@@ -1,19 +1,21 @@
-// Issue 6's bad-input table over RPC, second part: the malformed inputs that
-// the table in server_rpc_test.cc (ServerMalformedRequests, 39 entries) does
-// not hold -- negative, zero and infinite sizes and resolutions in every map
+// The server's bad-input table over RPC, second part: the malformed inputs
+// that the table in server_rpc_test.cc (ServerMalformedRequests) does not
+// hold -- negative, zero and infinite sizes and resolutions in every map
 // kind and format, obstacles with NaN / infinite / inverted corners, rasters
 // and obstacle counts over the limits, broken PGM / YAML / JSON bytes, YAML
 // image paths that escape or are absolute, W = 16 and 10^6 in batches,
 // infinite points in every call, oversized messages of every call, and
-// duplicate deletes. Each gets its documented status code (server/README.md)
-// and a message, against an in-process server on loopback; then the server
-// still plans. Also: what is NOT an error (W = 0 is the default; a YAML image
-// path is only a label over RPC, so the server never opens a file).
+// duplicate deletes. Each row (its own test, named after it) gets its
+// documented status code (server/README.md) and a message, against an
+// in-process server on loopback; then that server still plans and holds only
+// its one good map. Also: what is NOT an error (W = 0 is the default; a YAML
+// image path is only a label over RPC, so the server never opens a file).
 #include <cmath>
 
 #include "absl/strings/match.h"
 #include "gtest/gtest.h"
 #include "tests/server/server_test_util.h"
+#include "tests/testing/param_name.h"
 
 namespace dpnav::server {
 namespace {
@@ -26,12 +28,15 @@ using Stub_ = v1::PathPlanner::Stub;
 constexpr int kMaxMessageBytes = 8 << 20;
 const double kNan = std::nan("");
 const double kInf = INFINITY;
+const char kUnknownId[] = "m_fedcba9876543210fedcba9876543210";
 
 struct Case {
   std::string what;
   std::function<grpc::Status(Stub_&, const std::string& id)> call;
   grpc::StatusCode code;
 };
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.what; }
 
 grpc::Status Register(Stub_& stub, const v1::Map& map,
                       const std::function<void(v1::RegisterMapRequest*)>& mutate = {}) {
@@ -132,15 +137,10 @@ std::string RegisterThrowaway(Stub_& stub, double x) {
   return MustRegister(stub, m);
 }
 
-TEST(ServerBadInput, MoreMalformedRequestsGetTheirDocumentedCodeAndAMessage) {
-  ServerOptions o = TestOptions();
-  o.max_message_bytes = kMaxMessageBytes;
-  o.max_map_cells = 1 << 20;
-  auto server = StartServer(o);
-  auto stub = Stub(server->address());
-  const std::string id = MustRegister(*stub, RectWorldMap());
-  const std::string unknown = "m_fedcba9876543210fedcba9876543210";
-  const std::vector<Case> cases = {
+// The rows: each a call against the server (given the id of its one good
+// map) and the status code it must get.
+const std::vector<Case>& BadInputCases() {
+  static const auto* const cases = new std::vector<Case>{
       // RegisterMap: rectangle worlds.
       {"negative rect width",
        [](auto& s, auto&) { return RegisterRect(s, [](auto* w) { w->set_width(-100); }); },
@@ -456,28 +456,50 @@ TEST(ServerBadInput, MoreMalformedRequestsGetTheirDocumentedCodeAndAMessage) {
       {"get a malformed id", [](auto& s, auto&) { return Get(s, std::string(33, 'a')); },
        C::INVALID_ARGUMENT},
       {"validate on an unknown map",
-       [&](auto& s, auto&) {
-         return Validate(s, unknown, {P(1, 1), P(2, 2)});
+       [](auto& s, auto&) {
+         return Validate(s, kUnknownId, {P(1, 1), P(2, 2)});
        },
        C::NOT_FOUND},
   };
-  EXPECT_GE(cases.size(), 30u);
-  for (const Case& c : cases) {
-    const grpc::Status s = c.call(*stub, id);
-    EXPECT_EQ(s.error_code(), c.code) << c.what << ": " << s.error_message();
-    EXPECT_FALSE(s.error_message().empty()) << c.what;
-    EXPECT_LT(s.error_message().size(), 2000u) << c.what;  // A message, not an echo.
+  return *cases;
+}
+
+class ServerBadInputTable : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    ServerOptions o = TestOptions();
+    o.max_message_bytes = kMaxMessageBytes;
+    o.max_map_cells = 1 << 20;
+    server_ = StartServer(o);
+    stub_ = Stub(server_->address());
+    id_ = MustRegister(*stub_, RectWorldMap());
   }
-  ::testing::Test::RecordProperty("cases", static_cast<int>(cases.size()));
-  // None of them hurt the server: the good map still plans, and nothing but
-  // it is registered (every failed registration left no trace).
-  EXPECT_TRUE(Plan(*stub, id, [](auto*) {}).ok());
+
+  std::unique_ptr<Server> server_;
+  std::unique_ptr<Stub_> stub_;
+  std::string id_;
+};
+
+TEST_P(ServerBadInputTable, GetsItsDocumentedCodeAndAMessage) {
+  const Case& c = GetParam();
+  const grpc::Status s = c.call(*stub_, id_);
+  EXPECT_EQ(s.error_code(), c.code) << c.what << ": " << s.error_message();
+  EXPECT_FALSE(s.error_message().empty()) << c.what;
+  EXPECT_LT(s.error_message().size(), 2000u) << c.what;  // A message, not an echo.
+  // It did not hurt the server: the good map still plans, and nothing but it
+  // is registered (a failed registration left no trace).
+  EXPECT_TRUE(Plan(*stub_, id_, [](auto*) {}).ok());
   v1::ListMapsResponse list;
   auto ctx = Ctx();
-  ASSERT_TRUE(stub->ListMaps(ctx.get(), {}, &list).ok());
+  ASSERT_TRUE(stub_->ListMaps(ctx.get(), {}, &list).ok());
   ASSERT_EQ(list.maps_size(), 1);
-  EXPECT_EQ(list.maps(0).map_id(), id);
+  EXPECT_EQ(list.maps(0).map_id(), id_);
 }
+
+INSTANTIATE_TEST_SUITE_P(Rows, ServerBadInputTable, ::testing::ValuesIn(BadInputCases()),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return ::dpnav::testing::ParamTestName(info.param.what);
+                         });
 
 // Not errors, on purpose: W = 0 and the other zero options mean "the
 // default" (proto3 cannot tell 0 from unset), and a ROS YAML's image path is

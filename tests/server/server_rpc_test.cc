@@ -14,6 +14,7 @@
 #include "grpcpp/generic/generic_stub.h"
 #include "gtest/gtest.h"
 #include "tests/server/server_test_util.h"
+#include "tests/testing/param_name.h"
 
 namespace dpnav::server {
 namespace {
@@ -426,6 +427,8 @@ struct Malformed {
   grpc::StatusCode code;
 };
 
+void PrintTo(const Malformed& c, std::ostream* os) { *os << c.what; }
+
 grpc::Status Plan(v1::PathPlanner::Stub& stub, v1::PlanPathRequest req) {
   v1::PlanPathResponse resp;
   auto ctx = Ctx();
@@ -474,49 +477,46 @@ grpc::Status RegisterWith(v1::PathPlanner::Stub& stub, v1::Map map,
   return stub.RegisterMap(ctx.get(), req, &resp);
 }
 
-TEST(ServerMalformedRequests, EachGetsItsDocumentedCodeAndAMessage) {
-  ServerOptions o = TestOptions();
-  o.max_batch = 10;
-  o.max_path_points = 100;
-  o.max_message_bytes = 256 << 10;
-  auto server = StartServer(o);
-  auto stub = Stub(server->address());
-  const std::string id = MustRegister(*stub, RectWorldMap());
-  const std::string unknown = "m_0123456789abcdef0123456789abcdef";
-  const double nan = std::nan("");
-  const double inf = INFINITY;
-  using C = grpc::StatusCode;
-  const std::vector<Malformed> cases = {
+const char kUnknownMapId[] = "m_0123456789abcdef0123456789abcdef";
+const double kNan = std::nan("");
+const double kInf = INFINITY;
+
+// The rows: each a call against a server with a batch limit of 10, a path
+// limit of 100 points and 256 KiB messages (given the id of its one good
+// map), and the status code it must get.
+const std::vector<Malformed>& MalformedCases() {
+  static const auto* const cases = new std::vector<Malformed>{
       // PlanPath.
       {"empty map id", [](auto& s, auto&) { return PlanWith(s, "", [](auto*) {}); },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"malformed map id",
        [](auto& s, auto&) { return PlanWith(s, "../../etc/passwd", [](auto*) {}); },
-       C::INVALID_ARGUMENT},
-      {"unknown map id", [&](auto& s, auto&) { return PlanWith(s, unknown, [](auto*) {}); },
-       C::NOT_FOUND},
+       grpc::StatusCode::INVALID_ARGUMENT},
+      {"kUnknownMapId map id",
+       [&](auto& s, auto&) { return PlanWith(s, kUnknownMapId, [](auto*) {}); },
+       grpc::StatusCode::NOT_FOUND},
       {"NaN start x",
        [&](auto& s, auto& m) {
-         return PlanWith(s, m, [&](auto* r) { r->mutable_start()->set_x(nan); });
+         return PlanWith(s, m, [&](auto* r) { r->mutable_start()->set_x(kNan); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"infinite goal y",
        [&](auto& s, auto& m) {
-         return PlanWith(s, m, [&](auto* r) { r->mutable_goal()->set_y(inf); });
+         return PlanWith(s, m, [&](auto* r) { r->mutable_goal()->set_y(kInf); });
        },
-       C::INVALID_ARGUMENT},
-      {"unknown planner",
+       grpc::StatusCode::INVALID_ARGUMENT},
+      {"kUnknownMapId planner",
        [](auto& s, auto& m) {
          return PlanWith(s, m, [](auto* r) {
            r->mutable_options()->set_planner(static_cast<v1::Planner>(99));
          });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"W = 10^6",
        [](auto& s, auto& m) {
          return PlanWith(s, m, [](auto* r) { r->mutable_options()->set_window(1000000); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"W = 10^6 with the visibility planner",
        [](auto& s, auto& m) {
          return PlanWith(s, m, [](auto* r) {
@@ -524,94 +524,97 @@ TEST(ServerMalformedRequests, EachGetsItsDocumentedCodeAndAMessage) {
            r->mutable_options()->set_planner(v1::PLANNER_VISIBILITY);
          });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"iterations = 10^6",
        [](auto& s, auto& m) {
          return PlanWith(s, m, [](auto* r) { r->mutable_options()->set_max_iterations(1000000); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"NaN cell size",
        [&](auto& s, auto& m) {
-         return PlanWith(s, m, [&](auto* r) { r->mutable_options()->set_cell_size(nan); });
+         return PlanWith(s, m, [&](auto* r) { r->mutable_options()->set_cell_size(kNan); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"cell size larger than the map",
        [](auto& s, auto& m) {
          return PlanWith(s, m, [](auto* r) { r->mutable_options()->set_cell_size(1e9); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"negative goal tolerance",
        [](auto& s, auto& m) {
          return PlanWith(s, m, [](auto* r) { r->mutable_options()->set_goal_tolerance(-1); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"negative robot radius",
        [](auto& s, auto& m) {
          return PlanWith(s, m, [](auto* r) { r->mutable_options()->set_robot_radius(-1); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"NaN robot radius",
        [&](auto& s, auto& m) {
-         return PlanWith(s, m, [&](auto* r) { r->mutable_options()->set_robot_radius(nan); });
+         return PlanWith(s, m, [&](auto* r) { r->mutable_options()->set_robot_radius(kNan); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       // PlanPaths.
       {"batch over --max-batch", [](auto& s, auto& m) { return Batch(s, m, 11); },
-       C::RESOURCE_EXHAUSTED},
+       grpc::StatusCode::RESOURCE_EXHAUSTED},
       {"NaN in the second query",
        [&](auto& s, auto& m) {
-         return Batch(s, m, 3, [&](auto* r) { r->mutable_queries(1)->mutable_goal()->set_x(nan); });
+         return Batch(s, m, 3,
+                      [&](auto* r) { r->mutable_queries(1)->mutable_goal()->set_x(kNan); });
        },
-       C::INVALID_ARGUMENT},
-      {"batch on an unknown map", [&](auto& s, auto&) { return Batch(s, unknown, 2); },
-       C::NOT_FOUND},
+       grpc::StatusCode::INVALID_ARGUMENT},
+      {"batch on an kUnknownMapId map", [&](auto& s, auto&) { return Batch(s, kUnknownMapId, 2); },
+       grpc::StatusCode::NOT_FOUND},
       {"batch with an empty map id", [](auto& s, auto&) { return Batch(s, "", 2); },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       // ValidatePath.
-      {"empty path", [](auto& s, auto& m) { return ValidateCall(s, m, {}); }, C::INVALID_ARGUMENT},
+      {"empty path", [](auto& s, auto& m) { return ValidateCall(s, m, {}); },
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"one-point path", [](auto& s, auto& m) { return ValidateCall(s, m, {P(10, 10)}); },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"NaN path point",
        [&](auto& s, auto& m) {
-         return ValidateCall(s, m, {P(10, 10), P(nan, 3)});
+         return ValidateCall(s, m, {P(10, 10), P(kNan, 3)});
        },
-       C::INVALID_ARGUMENT},
-      {"path on an unknown map",
+       grpc::StatusCode::INVALID_ARGUMENT},
+      {"path on an kUnknownMapId map",
        [&](auto& s, auto&) {
-         return ValidateCall(s, unknown, {P(1, 1), P(2, 2)});
+         return ValidateCall(s, kUnknownMapId, {P(1, 1), P(2, 2)});
        },
-       C::NOT_FOUND},
+       grpc::StatusCode::NOT_FOUND},
       {"path with a negative radius",
        [](auto& s, auto& m) {
          return ValidateCall(s, m, {P(1, 1), P(2, 2)}, -2.0);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"path over --max-path-points",
        [](auto& s, auto& m) { return ValidateCall(s, m, std::vector<v1::Point>(101, P(1, 1))); },
-       C::RESOURCE_EXHAUSTED},
+       grpc::StatusCode::RESOURCE_EXHAUSTED},
       // RegisterMap.
-      {"no map", [](auto& s, auto&) { return RegisterWith(s, v1::Map()); }, C::INVALID_ARGUMENT},
+      {"no map", [](auto& s, auto&) { return RegisterWith(s, v1::Map()); },
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"NaN width",
        [&](auto& s, auto&) {
          v1::Map m = RectWorldMap();
-         m.mutable_rect_world()->set_width(nan);
+         m.mutable_rect_world()->set_width(kNan);
          return RegisterWith(s, m);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"zero height",
        [](auto& s, auto&) {
          v1::Map m = RectWorldMap();
          m.mutable_rect_world()->set_height(0);
          return RegisterWith(s, m);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"negative grid resolution",
        [](auto& s, auto&) {
          v1::Map m = GridMap();
          m.mutable_grid()->set_resolution(-1);
          return RegisterWith(s, m);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"10^9 x 10^9 grid",
        [](auto& s, auto&) {
          v1::Map m = GridMap();
@@ -619,51 +622,51 @@ TEST(ServerMalformedRequests, EachGetsItsDocumentedCodeAndAMessage) {
          m.mutable_grid()->set_height(1000000000);
          return RegisterWith(s, m);
        },
-       C::RESOURCE_EXHAUSTED},
+       grpc::StatusCode::RESOURCE_EXHAUSTED},
       {"grid cells not width x height",
        [](auto& s, auto&) {
          v1::Map m = GridMap();
          m.mutable_grid()->set_cells("abc");
          return RegisterWith(s, m);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"truncated PGM",
        [](auto& s, auto&) {
          v1::Map m = RosMap();
          m.mutable_encoded()->set_image(m.encoded().image().substr(0, 30));
          return RegisterWith(s, m);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"YAML without image",
        [](auto& s, auto&) {
          v1::Map m = RosMap();
          m.mutable_encoded()->set_data("resolution: 0.5\norigin: [0, 0, 0]\n");
          return RegisterWith(s, m);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"MovingAI with a short row",
        [](auto& s, auto&) {
          v1::Map m = MovingAiMap();
          m.mutable_encoded()->set_data("type octile\nheight 2\nwidth 3\nmap\n...\n..\n");
          return RegisterWith(s, m);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"encoded format unspecified",
        [](auto& s, auto&) {
          v1::Map m = MovingAiMap();
          m.mutable_encoded()->set_format(v1::EncodedMap::FORMAT_UNSPECIFIED);
          return RegisterWith(s, m);
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"NaN preparation radius",
        [&](auto& s, auto&) {
          return RegisterWith(s, RectWorldMap(),
-                             [&](auto* r) { r->mutable_options()->set_robot_radius(nan); });
+                             [&](auto* r) { r->mutable_options()->set_robot_radius(kNan); });
        },
-       C::INVALID_ARGUMENT},
+       grpc::StatusCode::INVALID_ARGUMENT},
       {"message over --max-message-bytes",
        [](auto& s, auto&) { return RegisterWith(s, testing::RandomRectWorld(20000, 1)); },
-       C::RESOURCE_EXHAUSTED},
+       grpc::StatusCode::RESOURCE_EXHAUSTED},
       // GetMap / DeleteMap.
       {"get with an empty id",
        [](auto& s, auto&) {
@@ -671,35 +674,59 @@ TEST(ServerMalformedRequests, EachGetsItsDocumentedCodeAndAMessage) {
          auto ctx = Ctx();
          return s.GetMap(ctx.get(), v1::GetMapRequest(), &r);
        },
-       C::INVALID_ARGUMENT},
-      {"get an unknown id",
+       grpc::StatusCode::INVALID_ARGUMENT},
+      {"get an kUnknownMapId id",
        [&](auto& s, auto&) {
          v1::GetMapRequest q;
-         q.set_map_id(unknown);
+         q.set_map_id(kUnknownMapId);
          v1::GetMapResponse r;
          auto ctx = Ctx();
          return s.GetMap(ctx.get(), q, &r);
        },
-       C::NOT_FOUND},
-      {"delete an unknown id",
+       grpc::StatusCode::NOT_FOUND},
+      {"delete an kUnknownMapId id",
        [&](auto& s, auto&) {
          v1::DeleteMapRequest q;
-         q.set_map_id(unknown);
+         q.set_map_id(kUnknownMapId);
          v1::DeleteMapResponse r;
          auto ctx = Ctx();
          return s.DeleteMap(ctx.get(), q, &r);
        },
-       C::NOT_FOUND},
+       grpc::StatusCode::NOT_FOUND},
   };
-  EXPECT_GE(cases.size(), 30u);
-  for (const Malformed& c : cases) {
-    const grpc::Status s = c.call(*stub, id);
-    EXPECT_EQ(s.error_code(), c.code) << c.what << ": " << s.error_message();
-    EXPECT_FALSE(s.error_message().empty()) << c.what;
-  }
-  // None of them hurt the server: the good map still plans.
-  EXPECT_TRUE(PlanWith(*stub, id, [](auto*) {}).ok());
+  return *cases;
 }
+
+class ServerMalformedRequests : public ::testing::TestWithParam<Malformed> {
+ protected:
+  void SetUp() override {
+    ServerOptions o = TestOptions();
+    o.max_batch = 10;
+    o.max_path_points = 100;
+    o.max_message_bytes = 256 << 10;
+    server_ = StartServer(o);
+    stub_ = Stub(server_->address());
+    id_ = MustRegister(*stub_, RectWorldMap());
+  }
+
+  std::unique_ptr<Server> server_;
+  std::unique_ptr<v1::PathPlanner::Stub> stub_;
+  std::string id_;
+};
+
+TEST_P(ServerMalformedRequests, GetsItsDocumentedCodeAndAMessage) {
+  const Malformed& c = GetParam();
+  const grpc::Status s = c.call(*stub_, id_);
+  EXPECT_EQ(s.error_code(), c.code) << c.what << ": " << s.error_message();
+  EXPECT_FALSE(s.error_message().empty()) << c.what;
+  // It did not hurt the server: the good map still plans.
+  EXPECT_TRUE(PlanWith(*stub_, id_, [](auto*) {}).ok());
+}
+
+INSTANTIATE_TEST_SUITE_P(Rows, ServerMalformedRequests, ::testing::ValuesIn(MalformedCases()),
+                         [](const ::testing::TestParamInfo<Malformed>& info) {
+                           return ::dpnav::testing::ParamTestName(info.param.what);
+                         });
 
 TEST(ServerBearerToken, GuardsMutatingCallsOnly) {
   ServerOptions o = TestOptions();
