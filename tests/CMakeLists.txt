@@ -25,7 +25,9 @@ function(dpnav_add_tests dir)
       list(APPEND props LABELS tsan)
       add_dependencies(dpnav_tsan_tests ${name})
     endif()
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    # Table rows (TEST_P) are named by tests/testing/param_name.h, so their
+    # ctest names are "Rows/Suite.Test/row_name" without the printed value.
+    gtest_discover_tests(${name} NO_PRETTY_VALUES DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
       WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES ${props})
   endforeach()
 endfunction()
