@@ -25,14 +25,16 @@ function(dpnav_add_tests dir)
       list(APPEND props LABELS tsan)
       add_dependencies(dpnav_tsan_tests ${name})
     endif()
-    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    # Table rows (TEST_P) are named by tests/testing/param_name.h, so their
+    # ctest names are "Rows/Suite.Test/row_name" without the printed value.
+    gtest_discover_tests(${name} NO_PRETTY_VALUES DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
       WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES ${props})
   endforeach()
 endfunction()
 
 # The server's and core's concurrency tests: what CI runs under TSan
 # (`cmake --build --preset tsan --target dpnav_tsan_tests`, `ctest -L tsan`).
-set(DPNAV_TSAN_TESTS prepared_map_concurrency_test server_units_test server_rpc_test
+set(DPNAV_TSAN_TESTS prepared_map_concurrency_test worker_pool_test server_rpc_test
     server_lifecycle_test)
 add_custom_target(dpnav_tsan_tests)
 
