@@ -505,7 +505,7 @@ const std::vector<Malformed>& MalformedCases() {
          return PlanWith(s, m, [&](auto* r) { r->mutable_goal()->set_y(kInf); });
        },
        grpc::StatusCode::INVALID_ARGUMENT},
-      {"kUnknownMapId planner",
+      {"unknown planner",
        [](auto& s, auto& m) {
          return PlanWith(s, m, [](auto* r) {
            r->mutable_options()->set_planner(static_cast<v1::Planner>(99));
@@ -670,7 +670,7 @@ const std::vector<Malformed>& MalformedCases() {
          return s.GetMap(ctx.get(), v1::GetMapRequest(), &r);
        },
        grpc::StatusCode::INVALID_ARGUMENT},
-      {"get an kUnknownMapId id",
+      {"get an unknown id",
        [&](auto& s, auto&) {
          v1::GetMapRequest q;
          q.set_map_id(kUnknownMapId);
@@ -679,7 +679,7 @@ const std::vector<Malformed>& MalformedCases() {
          return s.GetMap(ctx.get(), q, &r);
        },
        grpc::StatusCode::NOT_FOUND},
-      {"delete an kUnknownMapId id",
+      {"delete an unknown id",
        [&](auto& s, auto&) {
          v1::DeleteMapRequest q;
          q.set_map_id(kUnknownMapId);
