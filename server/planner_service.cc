@@ -16,6 +16,11 @@
 
 namespace dpnav::server {
 
+// How long a client should wait before resending a call a full queue refused
+// (grpc-retry-pushback-ms). Short: the retry is a new round-robin pick, most
+// likely another replica, and a queue frees a slot per finished job.
+constexpr char kOverloadPushbackMs[] = "20";
+
 // One RPC in flight. Owned by gRPC from the handler's return until OnDone.
 // Exactly one Reply() per call, from the reactor (fast failures) or from the
 // worker that ran the job; nothing touches the Call after its Reply().
@@ -23,6 +28,7 @@ class PlannerService::Call final : public grpc::ServerUnaryReactor {
  public:
   Call(PlannerService* service, absl::string_view method, grpc::CallbackServerContext* ctx)
       : service_(service),
+        ctx_(ctx),
         metrics_(service->deps_.metrics),
         method_(method),
         arrival_(absl::Now()) {
@@ -40,7 +46,14 @@ class PlannerService::Call final : public grpc::ServerUnaryReactor {
     service->calls_in_flight_.fetch_sub(1);
   }
 
-  void Reply(const grpc::Status& status) {
+  // `overloaded`: a full queue refused the call, which any replica may take
+  // after the pushback. Every other RESOURCE_EXHAUSTED is a limit the request
+  // breaks, and a negative pushback tells the client's gRPC retry policy
+  // never to resend it.
+  void Reply(const grpc::Status& status, bool overloaded = false) {
+    if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+      ctx_->AddTrailingMetadata("grpc-retry-pushback-ms", overloaded ? kOverloadPushbackMs : "-1");
+    }
     const double seconds = absl::ToDoubleSeconds(absl::Now() - arrival_);
     const absl::string_view code = GrpcCodeName(status.error_code());
     metrics_->RecordRpc(method_, code, seconds);
@@ -61,6 +74,7 @@ class PlannerService::Call final : public grpc::ServerUnaryReactor {
 
  private:
   PlannerService* const service_;
+  grpc::CallbackServerContext* const ctx_;
   Metrics* const metrics_;
   const absl::string_view method_;  // A literal.
   const absl::Time arrival_;
@@ -191,7 +205,9 @@ void PlannerService::Enqueue(WorkerPool* pool, Call* call, std::function<void()>
         absl::StrFormat("deadline exceeded after %.1f ms in the queue, before any work",
                         absl::ToDoubleMilliseconds(absl::Now() - call->arrival()))));
   };
-  if (absl::Status s = pool->Submit(std::move(job)); !s.ok()) call->Reply(ToGrpcStatus(s));
+  if (absl::Status s = pool->Submit(std::move(job)); !s.ok()) {
+    call->Reply(ToGrpcStatus(s), /*overloaded=*/absl::IsResourceExhausted(s));
+  }
 }
 
 // ---------------------------------------------------------------- planning

@@ -63,7 +63,8 @@ std::vector<FlagSpec> RunSpecs() {
       {"ping-via-pool", "", "Ping through the server's planning pool (the hop alone)"},
       {"max-in-flight", "N", "open loop: the most calls in flight (default 10000)"},
       {"no-retry", "",
-       "no retries (gRPC's of UNAVAILABLE and a server's CANCELLED, nor the wait for a reconnect)"},
+       "no retries (gRPC's of UNAVAILABLE, a server's CANCELLED and a full queue's "
+       "RESOURCE_EXHAUSTED, nor the wait for a reconnect)"},
       {"wait-for-ready", "", "queue calls while no server is reachable"},
       {"lb", "POLICY", "round_robin (default) or pick_first"},
       {"quiet", "", "no progress line"},

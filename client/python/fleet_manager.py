@@ -26,8 +26,10 @@ from dpnav.v1 import dpnav_pb2
 from dpnav.v1 import dpnav_pb2_grpc
 
 # The same policy as the C++ client: round robin over the target's
-# addresses, and UNAVAILABLE and a server's CANCELLED (calls caught by a
-# server's shutdown) retried with backoff for idempotent calls.
+# addresses, and UNAVAILABLE, a server's CANCELLED (calls caught by a
+# server's shutdown) and RESOURCE_EXHAUSTED (a full queue; the server's
+# pushback says when, and limits come with a pushback that forbids a retry)
+# retried with backoff for idempotent calls.
 SERVICE_CONFIG = json.dumps({
     "loadBalancingConfig": [{"round_robin": {}}],
     "methodConfig": [{
@@ -39,7 +41,7 @@ SERVICE_CONFIG = json.dumps({
             "initialBackoff": "0.05s",
             "maxBackoff": "1s",
             "backoffMultiplier": 2,
-            "retryableStatusCodes": ["UNAVAILABLE", "CANCELLED"],
+            "retryableStatusCodes": ["UNAVAILABLE", "CANCELLED", "RESOURCE_EXHAUSTED"],
         },
     }],
 })

@@ -43,8 +43,12 @@ constexpr const char* kIdempotentMethods[] = {"PlanPath", "PlanPaths", "Validate
 // to a handler is ended with CANCELLED by gRPC core (grpc/grpc#41785), and
 // calls still running past the shutdown grace are cancelled too. gRPC never
 // retries a call the client itself cancelled or whose deadline passed, so
-// this retries only what the server gave up on.
-constexpr char kRetryableCodes[] = R"(["UNAVAILABLE", "CANCELLED"])";
+// this retries only what the server gave up on. RESOURCE_EXHAUSTED: a
+// replica whose queue is full refuses at once and says how long to wait
+// (grpc-retry-pushback-ms), and the next attempt is a fresh round-robin pick,
+// so load moving off a lost replica costs no call. Limits a request breaks
+// come with a negative pushback, which tells gRPC not to retry them.
+constexpr char kRetryableCodes[] = R"(["UNAVAILABLE", "CANCELLED", "RESOURCE_EXHAUSTED"])";
 
 // The same rule for the client's own reconnect attempt (ReconnectUntil).
 template <typename Req>

@@ -2,8 +2,9 @@
 //
 // One Client owns one or more gRPC channels to a target and the stubs on them,
 // and wraps every RPC with a deadline (always), the bearer token, retries of
-// idempotent calls on UNAVAILABLE and on a CANCELLED the server sent (gRPC's
-// own retry policy, set in the channel's service config), one more attempt
+// idempotent calls on UNAVAILABLE, on a CANCELLED the server sent and on a
+// full queue's RESOURCE_EXHAUSTED after the server's pushback (gRPC's own
+// retry policy, set in the channel's service config), one more attempt
 // that waits for a server to come back (ClientOptions::reconnect_wait) and a
 // one-time re-registration when a server answers NOT_FOUND for a map this client
 // registered (a server restarted without a store, or a replica that never
