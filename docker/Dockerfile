@@ -10,12 +10,13 @@
 # package below exists, every COPY source is in the repo).
 
 # ---------------------------------------------------------------------------
-# Build stage: the same Debian 12 packages CI installs (scripts/install-deps.sh
-# is the one list), then a Release build without tests or benchmarks.
+# Build stage: the build subset of the Debian 12 packages CI installs
+# (scripts/install-deps.sh --build: toolchain and libraries; it is the one
+# list), then a Release build without tests or benchmarks.
 FROM debian:bookworm AS build
 
 COPY scripts/install-deps.sh /tmp/install-deps.sh
-RUN bash /tmp/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN bash /tmp/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
 
 # Only the sources the build needs (tests/ and bench/ are switched off), so
 # local build directories in the work tree never reach the image.

@@ -38,8 +38,8 @@ services:
       # Host port ranges so that every replica gets its own host port (one per
       # replica, up to 9; `docker-compose port --index=N planner 50051` tells
       # which). Containers reach each other on the compose network directly.
-      - "${DPNAV_PUBLISH_ADDR:-127.0.0.1}:50051-50059:50051"
-      - "${DPNAV_PUBLISH_ADDR:-127.0.0.1}:9191-9199:9090"
+      - "${DPNAV_PUBLISH_ADDR:-127.0.0.1}:${DPNAV_GRPC_PORTS:-50051-50059}:50051"
+      - "${DPNAV_PUBLISH_ADDR:-127.0.0.1}:${DPNAV_METRICS_PORTS:-9191-9199}:9090"
     # Graceful shutdown: SIGTERM, the server drains, then exits 0.
     stop_grace_period: 30s
     restart: unless-stopped
@@ -87,7 +87,13 @@ services:
         cat "$$out/report.json"
 
   prometheus:
-    image: ${PROMETHEUS_IMAGE:-prom/prometheus:v2.53.0}
+    # Built from Debian's prometheus package (docker/prometheus.Dockerfile), so
+    # no registry is needed. With one: PROMETHEUS_IMAGE=prom/prometheus:v2.53.0
+    # and `pull prometheus`, then `up --no-build` (same paths and flags).
+    image: ${PROMETHEUS_IMAGE:-dpnav-prometheus:latest}
+    build:
+      context: .
+      dockerfile: prometheus.Dockerfile
     profiles: ["monitoring"]
     depends_on:
       - planner
@@ -95,7 +101,7 @@ services:
       - ./prometheus.yml:/etc/prometheus/prometheus.yml:ro
       - prometheus-data:/prometheus
     ports:
-      - "${DPNAV_PUBLISH_ADDR:-127.0.0.1}:9090:9090"
+      - "${DPNAV_PUBLISH_ADDR:-127.0.0.1}:${PROMETHEUS_PORT:-9090}:9090"
     restart: unless-stopped
 
 volumes:

@@ -2,8 +2,9 @@
 # Validates docker/ without a Docker engine or a cluster:
 #   1. docker/docker-compose.yml passes `docker-compose config` and has the
 #      planner / loadtest / prometheus topology the README describes;
-#   2. every apt package the Dockerfile installs (its runtime list and, as it
-#      runs scripts/install-deps.sh, that list) has an apt candidate;
+#   2. every apt package the Dockerfiles install (docker/Dockerfile's runtime
+#      list and, as it runs scripts/install-deps.sh, those lists;
+#      docker/prometheus.Dockerfile's) has an apt candidate;
 #   3. every file the Dockerfile COPYs exists and is let through by
 #      docker/Dockerfile.dockerignore, every source folder the top-level
 #      CMakeLists.txt builds is copied, and every program the image runs has
@@ -40,13 +41,15 @@ fi
 
 COMPOSE=docker/docker-compose.yml
 DOCKERFILE=docker/Dockerfile
-for f in "$COMPOSE" "$DOCKERFILE" docker/prometheus.yml docker/k8s/kustomization.yaml; do
+PROM_DOCKERFILE=docker/prometheus.Dockerfile  # Its build context is docker/.
+for f in "$COMPOSE" "$DOCKERFILE" "$PROM_DOCKERFILE" docker/prometheus.yml docker/k8s/kustomization.yaml; do
   [ -f "$f" ] || fail "$f is missing"
 done
 
 # --- 1. Compose file ---------------------------------------------------------
 # Variables the file interpolates must not leak in from the caller's shell.
 unset DPNAV_IMAGE DPNAV_WORKERS DPNAV_SHUTDOWN_GRACE DPNAV_PUBLISH_ADDR PROMETHEUS_IMAGE \
+  DPNAV_GRPC_PORTS DPNAV_METRICS_PORTS PROMETHEUS_PORT \
   LOADTEST_TARGET LOADTEST_MAP LOADTEST_REQUESTS LOADTEST_SEED LOADTEST_CONCURRENCY \
   LOADTEST_RATE LOADTEST_DURATION
 if out=$(docker-compose -f "$COMPOSE" config -q 2>&1); then
@@ -98,9 +101,9 @@ fi
 # Every package after `apt-get install` in the Dockerfile (continuation lines
 # joined, options and shell operators skipped), plus scripts/install-deps.sh's
 # PACKAGES=( ... ) list when the Dockerfile runs it.
-PKGS=$(python3 - "$DOCKERFILE" <<'EOF'
+PKGS=$(python3 - "$DOCKERFILE" "$PROM_DOCKERFILE" <<'EOF'
 import re, sys
-text = open(sys.argv[1]).read()
+text = "\n".join(open(f).read() for f in sys.argv[1:])
 text = re.sub(r"\\\n", " ", re.sub(r"(?m)^\s*#.*\n", "", text))
 pkgs = []
 for m in re.finditer(r"apt-get\s+install\b([^\n]*)", text):
@@ -110,11 +113,13 @@ for m in re.finditer(r"apt-get\s+install\b([^\n]*)", text):
         if not tok.startswith("-") and re.fullmatch(r"[a-z0-9][a-z0-9+.-]*", tok):
             pkgs.append(tok)
 if "scripts/install-deps.sh" in text:
+    # Its NAME_PACKAGES=( ... ) lists (the build stage takes a subset of
+    # them; checking all keeps the one list honest).
     deps = open("scripts/install-deps.sh").read()
-    m = re.search(r"PACKAGES=\((.*?)\n\)", deps, re.S)
-    if m:
+    for m in re.finditer(r"\b[A-Z_]*PACKAGES=\(\n(.*?)\n\)", deps, re.S):
         for line in m.group(1).splitlines():
-            pkgs += line.split("#")[0].split()
+            pkgs += [t for t in line.split("#")[0].split()
+                     if re.fullmatch(r"[a-z0-9][a-z0-9+.-]*", t)]
 print(" ".join(dict.fromkeys(pkgs)))
 EOF
 )
@@ -201,6 +206,10 @@ EOF
 else
   fail "$msg"
 fi
+
+for src in $(sed -n 's/^COPY[[:space:]]\+\([^-][^[:space:]]*\)[[:space:]].*/\1/p' "$PROM_DOCKERFILE"); do
+  [ -e "docker/$src" ] || fail "$PROM_DOCKERFILE copies '$src', which is not in docker/"
+done
 
 # --- 4. Kubernetes manifests --------------------------------------------------
 if msg=$(python3 - docker/k8s <<'EOF'
