@@ -554,7 +554,8 @@ TEST(ClientOptionsTest, ServiceConfigRetriesIdempotentCallsOnly) {
                                             "ListMaps", "RegisterMap", "Ping", "RenderPath"}));
   const auto& retry = mc[0]["retryPolicy"];
   EXPECT_EQ(retry["maxAttempts"], 5);
-  EXPECT_EQ(retry["retryableStatusCodes"], nlohmann::json::array({"UNAVAILABLE", "CANCELLED"}));
+  EXPECT_EQ(retry["retryableStatusCodes"],
+            nlohmann::json::array({"UNAVAILABLE", "CANCELLED", "RESOURCE_EXHAUSTED"}));
   EXPECT_EQ(retry["initialBackoff"], "0.050s");
   o.retry.max_attempts = 1;
   EXPECT_TRUE(nlohmann::json::parse(ServiceConfigJson(o))["methodConfig"].empty());
