@@ -267,7 +267,7 @@ cli() {  # cli ADDR ARGS...: the image's dpnav CLI on the host's network
     --server "$1" --deadline-ms 10000 "${@:2}"
 }
 planners() { DOCKER_TIMEOUT=20 docker ps -q --filter "label=com.docker.compose.project=$PROJECT" \
-  --filter "label=com.docker.compose.service=planner" "$@"; }
+  --filter "label=com.docker.compose.service=planner"; }
 health() { DOCKER_TIMEOUT=20 docker inspect -f '{{if .State.Health}}{{.State.Health.Status}}{{else}}none{{end}}' "$1"; }
 wait_healthy() {  # wait_healthy SECONDS CONTAINER...
   local until=$((SECONDS + $1)) c
