@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <tuple>
 
 namespace dpnav {
 namespace {
@@ -53,6 +54,22 @@ int CollisionChecker::FirstBlockedSegment(const Polyline& path) const {
 // ---------------------------------------------------------------------------
 // Rectangle worlds.
 
+namespace {
+
+// The bucket of coordinate v. Clamped as doubles before the cast: an obstacle
+// grown by a huge robot radius reaches far outside the world, past int (found
+// by fuzzing).
+int BucketOf(double v, double step, int n) {
+  return static_cast<int>(std::clamp(std::floor(v / step), 0.0, n - 1.0));
+}
+
+// Relative slack for "the segment passes through this blocked corner": a
+// segment that misses a pinch by rounding error alone is treated as passing
+// through it (it would scrape both boxes anyway).
+constexpr double kOnSegmentRel = 1e-14;
+
+}  // namespace
+
 RectCollisionChecker::RectCollisionChecker(const RectWorld& world)
     : CollisionChecker(Box{Vec2(0, 0), Vec2(world.width, world.height)}) {
   for (const Box& b : world.obstacles) {
@@ -67,43 +84,207 @@ RectCollisionChecker::RectCollisionChecker(const RectWorld& world)
   ny_ = std::clamp(static_cast<int>(std::round(side * h / w)), 1, 256);
   bucket_w_ = w / nx_;
   bucket_h_ = h / ny_;
-  std::vector<std::vector<uint32_t>> buckets(static_cast<size_t>(nx_) * ny_);
+  boxes_ = Index(obstacles_, 0.0);
+  FindSeamsAndCorners();
+  // Features are registered with a margin of a millionth of a bucket so the
+  // segment walk, which rounds at bucket boundaries, cannot step past one.
+  std::vector<Box> features = seams_;
+  for (const Vec2& c : blocked_corners_) features.push_back(Box{c, c});
+  features_ = Index(features, 1e-6);
+}
+
+void RectCollisionChecker::ForBuckets(const Vec2& lo, const Vec2& hi, double margin,
+                                      const std::function<void(size_t)>& f) const {
+  const int i0 = BucketOf(lo.x() - margin * bucket_w_, bucket_w_, nx_);
+  const int i1 = BucketOf(hi.x() + margin * bucket_w_, bucket_w_, nx_);
+  const int j0 = BucketOf(lo.y() - margin * bucket_h_, bucket_h_, ny_);
+  const int j1 = BucketOf(hi.y() + margin * bucket_h_, bucket_h_, ny_);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) f(static_cast<size_t>(j) * nx_ + i);
+}
+
+RectCollisionChecker::Buckets RectCollisionChecker::Index(const std::vector<Box>& boxes,
+                                                          double margin) const {
+  std::vector<std::vector<uint32_t>> lists(static_cast<size_t>(nx_) * ny_);
+  for (uint32_t k = 0; k < boxes.size(); ++k) {
+    ForBuckets(boxes[k].min, boxes[k].max, margin, [&](size_t b) { lists[b].push_back(k); });
+  }
+  Buckets out;
+  out.start.reserve(lists.size() + 1);
+  out.start.push_back(0);
+  for (const auto& l : lists) {
+    out.items.insert(out.items.end(), l.begin(), l.end());
+    out.start.push_back(static_cast<uint32_t>(out.items.size()));
+  }
+  return out;
+}
+
+// A seam lies on a box edge: the box covers one side of it, so the edge's
+// open part is interior exactly where the other side is covered too, by
+// boxes that reach across the edge's line (or by the map's outside). Near a
+// point of the line, the other side is covered exactly when the point is
+// interior to the union of those boxes' closed extents along the line. Box
+// corners are settled one by one from the quadrants the boxes (and the
+// outside) cover around them: all four (interior) or two diagonal ones (a
+// pinch) block the corner.
+void RectCollisionChecker::FindSeamsAndCorners() {
+  const double width = bounds().max.x(), height = bounds().max.y();
+  std::vector<uint32_t> seen(obstacles_.size(), 0);
+  uint32_t stamp = 0;
+  std::vector<std::pair<double, double>> cover;
   for (uint32_t k = 0; k < obstacles_.size(); ++k) {
     const Box& b = obstacles_[k];
-    // Clamped as doubles before the cast: an obstacle grown by a huge robot
-    // radius reaches far outside the world, past int (found by fuzzing).
-    const auto bucket = [](double v, double step, int n) {
-      return static_cast<int>(std::clamp(std::floor(v / step), 0.0, n - 1.0));
-    };
-    int i0 = bucket(b.min.x(), bucket_w_, nx_);
-    int i1 = bucket(b.max.x(), bucket_w_, nx_);
-    int j0 = bucket(b.min.y(), bucket_h_, ny_);
-    int j1 = bucket(b.max.y(), bucket_h_, ny_);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) buckets[static_cast<size_t>(j) * nx_ + i].push_back(k);
+    // axis 0: the vertical edges (x = const, running along y); axis 1: horizontal.
+    for (int axis = 0; axis < 2; ++axis) {
+      const int across = axis == 0 ? 0 : 1, along = 1 - across;
+      for (int side = 0; side < 2; ++side) {
+        // side 0: the low edge (the box lies on its high side); 1: the high edge.
+        const double c = side == 0 ? b.min[across] : b.max[across];
+        const double limit = across == 0 ? width : height;
+        if (c < 0 || c > limit) continue;  // Outside the map: nothing to decide.
+        const double lo = b.min[along], hi = b.max[along];
+        cover.clear();
+        // The outside of the map covers the far side of an edge on the border.
+        if ((side == 0 && c <= 0) || (side == 1 && c >= limit)) {
+          cover.emplace_back(-INFINITY, INFINITY);
+        } else {
+          ++stamp;
+          Vec2 elo = b.min, ehi = b.max;
+          elo[across] = ehi[across] = c;
+          ForBuckets(elo, ehi, 0.0, [&](size_t bk) {
+            for (uint32_t t = boxes_.start[bk]; t < boxes_.start[bk + 1]; ++t) {
+              const uint32_t o = boxes_.items[t];
+              if (seen[o] == stamp) continue;
+              seen[o] = stamp;
+              const Box& ob = obstacles_[o];
+              // Reaches across to the far side of the line x_across = c.
+              const bool reaches = side == 0 ? (ob.min[across] < c && c <= ob.max[across])
+                                             : (ob.min[across] <= c && c < ob.max[across]);
+              if (!reaches || ob.max[along] < lo || ob.min[along] > hi) continue;
+              cover.emplace_back(ob.min[along], ob.max[along]);
+            }
+          });
+        }
+        if (cover.empty()) continue;
+        std::sort(cover.begin(), cover.end());
+        // Merge closed intervals that overlap or touch; each merged run's
+        // open interior, within the edge's open extent, is a seam.
+        size_t r = 0;
+        while (r < cover.size()) {
+          double run_lo = cover[r].first, run_hi = cover[r].second;
+          for (++r; r < cover.size() && cover[r].first <= run_hi; ++r) {
+            run_hi = std::max(run_hi, cover[r].second);
+          }
+          const double s_lo = std::max(run_lo, lo), s_hi = std::min(run_hi, hi);
+          if (s_lo >= s_hi) continue;
+          Box seam;
+          seam.min[across] = seam.max[across] = c;
+          seam.min[along] = s_lo;
+          seam.max[along] = s_hi;
+          seams_.push_back(seam);
+        }
+      }
+    }
   }
-  bucket_start_.reserve(buckets.size() + 1);
-  bucket_start_.push_back(0);
-  for (const auto& bk : buckets) {
-    bucket_items_.insert(bucket_items_.end(), bk.begin(), bk.end());
-    bucket_start_.push_back(static_cast<uint32_t>(bucket_items_.size()));
+  // Duplicates (both boxes of a shared edge report it) and overlaps are
+  // harmless for the tests; drop the exact duplicates to keep the index small.
+  auto less = [](const Box& x, const Box& y) {
+    return std::tie(x.min.x(), x.min.y(), x.max.x(), x.max.y()) <
+           std::tie(y.min.x(), y.min.y(), y.max.x(), y.max.y());
+  };
+  auto same = [](const Box& x, const Box& y) { return x.min == y.min && x.max == y.max; };
+  std::sort(seams_.begin(), seams_.end(), less);
+  seams_.erase(std::unique(seams_.begin(), seams_.end(), same), seams_.end());
+
+  std::vector<Vec2> corners;
+  corners.reserve(obstacles_.size() * 4);
+  for (const Box& b : obstacles_) {
+    for (const Vec2& c : {b.min, Vec2(b.max.x(), b.min.y()), b.max, Vec2(b.min.x(), b.max.y())}) {
+      if (bounds().ContainsClosed(c)) corners.push_back(c);
+    }
+  }
+  auto vless = [](const Vec2& x, const Vec2& y) {
+    return x.x() < y.x() || (x.x() == y.x() && x.y() < y.y());
+  };
+  std::sort(corners.begin(), corners.end(), vless);
+  corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+  const Box outside[4] = {
+      Box{Vec2(-INFINITY, -INFINITY), Vec2(0, INFINITY)},
+      Box{Vec2(width, -INFINITY), Vec2(INFINITY, INFINITY)},
+      Box{Vec2(-INFINITY, -INFINITY), Vec2(INFINITY, 0)},
+      Box{Vec2(-INFINITY, height), Vec2(INFINITY, INFINITY)},
+  };
+  for (const Vec2& c : corners) {
+    const uint8_t q = CoveredQuadrants(c, outside);
+    if (q == 0xF || q == 0x5 || q == 0xA) blocked_corners_.push_back(c);
   }
 }
 
+uint8_t RectCollisionChecker::CoveredQuadrants(const Vec2& p, const Box (&outside)[4]) const {
+  // Quadrant k: 0 = +x+y, 1 = -x+y, 2 = -x-y, 3 = +x-y.
+  uint8_t q = 0;
+  auto add = [&](const Box& box) {
+    if (!box.ContainsClosed(p)) return;
+    const bool left = box.min.x() < p.x(), right = p.x() < box.max.x();
+    const bool below = box.min.y() < p.y(), above = p.y() < box.max.y();
+    q |= static_cast<uint8_t>((right && above ? 1 : 0) | (left && above ? 2 : 0) |
+                              (left && below ? 4 : 0) | (right && below ? 8 : 0));
+  };
+  for (const Box& o : outside) add(o);
+  const size_t bk =
+      static_cast<size_t>(BucketOf(p.y(), bucket_h_, ny_)) * nx_ + BucketOf(p.x(), bucket_w_, nx_);
+  for (uint32_t t = boxes_.start[bk]; t < boxes_.start[bk + 1]; ++t)
+    add(obstacles_[boxes_.items[t]]);
+  return q;
+}
+
 size_t RectCollisionChecker::BytesHeld() const {
-  return obstacles_.capacity() * sizeof(Box) + bucket_start_.capacity() * 4 +
-         bucket_items_.capacity() * 4;
+  return obstacles_.capacity() * sizeof(Box) + seams_.capacity() * sizeof(Box) +
+         blocked_corners_.capacity() * sizeof(Vec2) +
+         (boxes_.start.capacity() + boxes_.items.capacity() + features_.start.capacity() +
+          features_.items.capacity()) *
+             sizeof(uint32_t);
 }
 
 bool RectCollisionChecker::PointFree(const Vec2& p) const {
   if (!Inside(p)) return false;
-  int i = std::clamp(static_cast<int>(std::floor(p.x() / bucket_w_)), 0, nx_ - 1);
-  int j = std::clamp(static_cast<int>(std::floor(p.y() / bucket_h_)), 0, ny_ - 1);
-  size_t b = static_cast<size_t>(j) * nx_ + i;
-  for (uint32_t k = bucket_start_[b]; k < bucket_start_[b + 1]; ++k) {
-    if (obstacles_[bucket_items_[k]].ContainsOpen(p)) return false;
+  const size_t b =
+      static_cast<size_t>(BucketOf(p.y(), bucket_h_, ny_)) * nx_ + BucketOf(p.x(), bucket_w_, nx_);
+  for (uint32_t k = boxes_.start[b]; k < boxes_.start[b + 1]; ++k) {
+    if (obstacles_[boxes_.items[k]].ContainsOpen(p)) return false;
+  }
+  for (uint32_t k = features_.start[b]; k < features_.start[b + 1]; ++k) {
+    if (MeetsFeature(p, p, features_.items[k])) return false;
   }
   return true;
+}
+
+bool RectCollisionChecker::MeetsFeature(const Vec2& a, const Vec2& b, uint32_t feature) const {
+  if (feature >= seams_.size()) {
+    const Vec2& c = blocked_corners_[feature - seams_.size()];
+    if (c.x() < std::min(a.x(), b.x()) || c.x() > std::max(a.x(), b.x()) ||
+        c.y() < std::min(a.y(), b.y()) || c.y() > std::max(a.y(), b.y())) {
+      return false;
+    }
+    if (c == a || c == b) return true;
+    const Vec2 d = b - a;
+    return std::abs(Cross(a, b, c)) <=
+           kOnSegmentRel * d.norm() * std::max((c - a).norm(), (c - b).norm());
+  }
+  const Box& s = seams_[feature];
+  const int across = s.min.x() == s.max.x() ? 0 : 1, along = 1 - across;
+  const double c = s.min[across];
+  const double a0 = a[across], b0 = b[across];
+  if (c < std::min(a0, b0) || c > std::max(a0, b0)) return false;
+  if (a0 == b0) {  // Along the seam's line: overlap with its open extent.
+    return std::max(a[along], b[along]) > s.min[along] &&
+           std::min(a[along], b[along]) < s.max[along];
+  }
+  // Where the segment crosses the line (endpoints on it exactly as given).
+  const double t = a0 == c   ? a[along]
+                   : b0 == c ? b[along]
+                             : a[along] + (c - a0) * (b[along] - a[along]) / (b0 - a0);
+  return s.min[along] < t && t < s.max[along];
 }
 
 bool RectCollisionChecker::SegmentFree(const Vec2& a, const Vec2& b) const {
@@ -111,7 +292,8 @@ bool RectCollisionChecker::SegmentFree(const Vec2& a, const Vec2& b) const {
   if (a == b) return PointFree(a);
   // Walk the buckets along the segment. Any part of positive length inside an
   // obstacle lies, in part, within one bucket interval, and the obstacle is
-  // listed in every bucket its closed box meets.
+  // listed in every bucket its closed box meets; seams and blocked corners are
+  // listed in every bucket they come near.
   const double ua = a.x() / bucket_w_, va = a.y() / bucket_h_;
   const double ub = b.x() / bucket_w_, vb = b.y() / bucket_h_;
   const double du = ub - ua, dv = vb - va;
@@ -127,8 +309,11 @@ bool RectCollisionChecker::SegmentFree(const Vec2& a, const Vec2& b) const {
   const int max_steps = nx_ + ny_ + 4;
   for (int step = 0; step < max_steps; ++step) {
     size_t bk = static_cast<size_t>(j) * nx_ + i;
-    for (uint32_t k = bucket_start_[bk]; k < bucket_start_[bk + 1]; ++k) {
-      if (SegmentEntersOpenBox(a, b, obstacles_[bucket_items_[k]])) return false;
+    for (uint32_t k = boxes_.start[bk]; k < boxes_.start[bk + 1]; ++k) {
+      if (SegmentEntersOpenBox(a, b, obstacles_[boxes_.items[k]])) return false;
+    }
+    for (uint32_t k = features_.start[bk]; k < features_.start[bk + 1]; ++k) {
+      if (MeetsFeature(a, b, features_.items[k])) return false;
     }
     if (i == iend && j == jend) break;
     if (tmax_u < tmax_v) {

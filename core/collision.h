@@ -1,18 +1,22 @@
 // The one definition of "free" in dpnav: every planner, the DP refinement, the
 // path validator and the tests' brute-force checker agree with this file.
 //
-// A point is free when it lies in the map's closed bounds and not in the open
-// interior of an obstacle. A segment is free when it stays in the bounds and
-// no part of positive length enters an obstacle's open interior (touching and
-// sliding along boundaries is allowed). On grids the obstacle is the union of
-// the closed blocked cells (the map's outside counts as blocked), so a segment
-// may not run between two blocked cells that share an edge, and no free point
-// or segment may touch a vertex where two blocked cells meet only diagonally.
+// The blocked set is the union of the closed obstacles and the outside of the
+// map. A point is free when it lies in the map's closed bounds and not in the
+// interior of that union, and is not a pinch (a point where the union's
+// pieces touch only diagonally: two boxes, or two blocked cells, meeting at a
+// corner). A segment is free when all its points are: it may touch and slide
+// along the union's boundary, but not run along a seam (the shared edge of
+// two touching boxes, or an edge of a box flush with the map's border) nor
+// pass through a pinch. Obstacles that touch therefore form one wall, on
+// rectangle worlds exactly as on grids (where the union is that of the closed
+// blocked cells).
 //
 // Checkers are immutable after construction and safe to share across threads.
 #ifndef DPNAV_CORE_COLLISION_H_
 #define DPNAV_CORE_COLLISION_H_
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -47,7 +51,11 @@ class CollisionChecker {
 };
 
 // Exact test for rectangle worlds, accelerated by a uniform bucket grid so a
-// query costs what lies near the segment.
+// query costs what lies near the segment. The union's interior is the open
+// boxes plus the seams (maximal open pieces of box edges covered on both
+// sides, the map's outside included) plus corners covered on all four sides;
+// seams and blocked corners (those and the pinches) are found once at
+// construction and indexed in the same buckets as the boxes.
 class RectCollisionChecker final : public CollisionChecker {
  public:
   explicit RectCollisionChecker(const RectWorld& world);
@@ -57,13 +65,35 @@ class RectCollisionChecker final : public CollisionChecker {
   size_t BytesHeld() const override;
 
   const std::vector<Box>& obstacles() const { return obstacles_; }
+  // Seams as degenerate boxes (min.x == max.x: vertical, x = min.x and
+  // min.y < y < max.y; else horizontal), relatively open.
+  const std::vector<Box>& seams() const { return seams_; }
+  // Box corners that are not free: pinches and corners inside the union.
+  const std::vector<Vec2>& blocked_corners() const { return blocked_corners_; }
 
  private:
+  struct Buckets {
+    std::vector<uint32_t> start;  // CSR: nx*ny + 1 offsets.
+    std::vector<uint32_t> items;
+  };
+  // Every bucket the closed box [lo, hi] (grown by `margin` buckets) meets.
+  void ForBuckets(const Vec2& lo, const Vec2& hi, double margin,
+                  const std::function<void(size_t)>& f) const;
+  Buckets Index(const std::vector<Box>& boxes, double margin) const;
+  void FindSeamsAndCorners();
+  // Bits of the quadrants around p (0 = +x+y, 1 = -x+y, 2 = -x-y, 3 = +x-y)
+  // that some box or the map's outside covers near p.
+  uint8_t CoveredQuadrants(const Vec2& p, const Box (&outside)[4]) const;
+  bool MeetsFeature(const Vec2& a, const Vec2& b, uint32_t feature) const;
+
   std::vector<Box> obstacles_;
+  std::vector<Box> seams_;
+  std::vector<Vec2> blocked_corners_;
   int nx_ = 1, ny_ = 1;
   double bucket_w_ = 1, bucket_h_ = 1;
-  std::vector<uint32_t> bucket_start_;  // CSR: nx*ny + 1 offsets.
-  std::vector<uint32_t> bucket_items_;
+  Buckets boxes_;
+  // Seams first (ids 0 .. seams_.size() - 1), then blocked corners.
+  Buckets features_;
 };
 
 // Exact test for occupancy grids by walking the cells the segment crosses.

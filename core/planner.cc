@@ -42,10 +42,10 @@ PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpO
     result->counters.graph_vertices = map.skeleton().num_vertices();
     result->counters.graph_arcs = map.skeleton().num_arcs();
     // The conservative raster closes passages narrower than a raster cell
-    // (zero-width cracks between touching boxes, seams along the border), so
-    // on rectangle worlds the skeleton can miss paths the exact map has. The
-    // exact visibility graph settles those queries. Grids are rasterised cell
-    // for cell, so their skeleton keeps every passage and needs no fallback.
+    // (but of positive width: seams between touching pieces are blocked in
+    // the exact map too), so on rectangle worlds the skeleton can miss paths
+    // the exact map has. The exact visibility graph settles those queries. Grids are rasterised
+    // cell for cell, so their skeleton keeps every passage and needs no fallback.
     if (outcome == PlanOutcome::kNoPath && std::holds_alternative<RectWorld>(map.map())) {
       outcome = map.visibility().ShortestPath(req.start, goal, checker, stop, &initial,
                                               &result->counters);

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
+#include "core/collision.h"
 
 namespace dpnav {
 namespace {
@@ -106,6 +107,18 @@ absl::StatusOr<Raster> RasterizeRectWorld(const RectWorld& w, double resolution)
     int i0, i1, j0, j1;
     if (!CoveredRange(b.min.x(), b.max.x(), res, r.width, &i0, &i1)) continue;
     if (!CoveredRange(b.min.y(), b.max.y(), res, r.height, &j0, &j1)) continue;
+    for (int j = j0; j <= j1; ++j) std::memset(&r.free[j * W + i0], 0, i1 - i0 + 1);
+  }
+  // Pinches (boxes touching only at a corner) can fall on a raster vertex
+  // whose two other cells are free; the cells around each are blocked so the
+  // skeleton never steps diagonally through one. (Seams need nothing: the
+  // cells on both sides of one meet a box.)
+  const RectCollisionChecker checker(w);
+  for (const Vec2& c : checker.blocked_corners()) {
+    int i0, i1, j0, j1;
+    const double d = 1e-9 * res;
+    if (!CoveredRange(c.x() - d, c.x() + d, res, r.width, &i0, &i1)) continue;
+    if (!CoveredRange(c.y() - d, c.y() + d, res, r.height, &j0, &j1)) continue;
     for (int j = j0; j <= j1; ++j) std::memset(&r.free[j * W + i0], 0, i1 - i0 + 1);
   }
   return r;

@@ -1,9 +1,10 @@
 // Rasterising a map's free space (paper III.1, the thinning algorithm's input).
 //
 // The raster is conservative: a rectangle-world cell is free only when it lies
-// inside the map and no obstacle's open interior meets the cell's closed
-// square, so every free cell (centre, and any segment inside the union of two
-// 8-adjacent free cells) is free in the exact map. A grid map is copied cell for
+// inside the map, no obstacle's open interior meets the cell's closed square
+// and no pinch of core/collision.h lies on it, so every free cell (centre,
+// and any segment inside the union of two 8-adjacent free cells) is free in
+// the exact map; seams between touching boxes stay closed. A grid map is copied cell for
 // cell; there two free cells that touch only at a corner whose two other cells
 // are blocked are NOT connected (core/collision.h forbids that diagonal pinch),
 // which `diagonal_pinch_blocked` tells the thinning and graph code.

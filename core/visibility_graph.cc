@@ -84,9 +84,11 @@ class BoxBuckets {
   std::vector<uint32_t> items_;
 };
 
-// Corner nodes of a rectangle world: free corners inside the map with at
-// least one tangent quadrant (the map's outside counts as four blocked
-// half-planes).
+// Corner nodes of a rectangle world: the convex corners of the union of the
+// closed boxes and the map's outside (four blocked half-planes), i.e. box
+// corners inside the map around which exactly one quadrant is blocked. A
+// corner where pieces meet (two or more quadrants blocked) is no corner of
+// the union, and a pinch (two diagonal ones) is not even free.
 void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uint8_t>* quads) {
   std::vector<Box> boxes;
   boxes.reserve(world.obstacles.size());
@@ -119,9 +121,8 @@ void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uin
     LocalBlocking lb;
     for (const Box& o : outside) lb.AddBox(o, c);
     buckets.ForBoxesAt(c, [&](const Box& b) { lb.AddBox(b, c); });
-    if (lb.interior) continue;
-    const uint8_t q = lb.TangentQuadrants();
-    if (q == 0) continue;
+    const uint8_t q = lb.quadrants;
+    if (lb.interior || __builtin_popcount(q) != 1) continue;
     nodes->push_back(c);
     quads->push_back(q);
   }

@@ -1,9 +1,9 @@
 // The exact visibility graph (the paper's V-graph baseline): nodes are the
-// obstacles' convex corners (for grids, the convex corners of blocked
-// regions), arcs join mutually visible nodes that are tangent at both ends.
-// Per query only the start's and goal's edges are added (tested lazily, when
-// A* with the Euclidean heuristic reaches them). The result is the exact
-// Euclidean shortest path under core/collision.h.
+// convex corners of the blocked set (the union of the closed obstacles, or
+// blocked cells, and the map's outside; core/collision.h), arcs join mutually visible nodes that
+// are tangent at both ends. Per query only the start's and goal's edges are added (tested lazily,
+// when A* with the Euclidean heuristic reaches them). The result is the exact Euclidean shortest
+// path under core/collision.h.
 //
 // Immutable after Build(); ShortestPath is const and thread-safe.
 #ifndef DPNAV_CORE_VISIBILITY_GRAPH_H_
@@ -25,7 +25,7 @@ class VisibilityGraph {
   // An empty graph: answers a direct line of sight, NO_PATH otherwise.
   VisibilityGraph() = default;
 
-  // Nodes: rectangle corners that are free points with a tangent quadrant;
+  // Nodes: rectangle corners with exactly one blocked quadrant around them;
   // grid vertices with exactly one of their four cells blocked. Edges: pairs
   // of mutually visible nodes that are tangent at both ends. RESOURCE_EXHAUSTED
   // beyond kMaxNodes / kMaxEdges; DEADLINE_EXCEEDED / CANCELLED from `stop`.

@@ -6,9 +6,9 @@
 // (0 = +x, 1 = +y, 2 = -x, 3 = -y; ray k and ray k+1 bound quadrant k). A
 // shortest path can turn at p only around a blocked arc shorter than a half
 // turn, and with axis-aligned obstacles that is a single blocked quadrant
-// whose two bounding rays are free (a "tangent quadrant"; in rectangle worlds
-// a free ray between two blocked quadrants is a zero-width crack between
-// touching boxes, which core/collision.h lets paths run along). A path
+// whose two bounding rays are free (a "tangent quadrant"; nodes of the
+// visibility graph have exactly one blocked quadrant, since a ray between two
+// blocked quadrants is blocked too under core/collision.h). A path
 // through p that arrives from (or leaves towards) direction u wraps around
 // tangent quadrant k only if the whole quadrant lies on one side of the line
 // through p along u, touching at most the ray u itself: after rotating u by

@@ -136,7 +136,8 @@ const std::vector<Case>& RectCases() {
         o.lattice = 0;
         o.border_probability = 0;
         o.max_box = 20;
-      }  // Else lattice worlds: touching boxes, cracks, seams along the border.
+      }  // Else lattice worlds: overlapping boxes, boxes flush with the border.
+      // Both kinds draw walls from touching pieces (split boxes, corner contacts).
       out->push_back(MakeCase(testing::RandomRectWorld(1000 + k, o), 1000 + k));
     }
     return out;
@@ -214,8 +215,8 @@ TEST(PlannerPropertyTest, VisibilityOnRandomGrids) { CheckVisibility(GridCases()
 //
 // Completeness is asserted where a path with clearance exists: the skeleton
 // behind skeleton, dp and dp_plus is thinned from a conservative raster, which
-// closes zero-width cracks and seams (free by core/collision.h) and passages
-// narrower than a raster cell. With `strict`, every miss fails.
+// closes passages narrower than a raster cell (the planner's visibility
+// fallback finds those). With `strict`, every miss fails.
 void CheckPlanner(const std::vector<Case>& cases, PlannerKind kind, bool strict = false) {
   int ok = 0, missed = 0, missed_narrow = 0, narrow = 0;
   double worst_ratio = 1;
@@ -269,11 +270,9 @@ TEST(PlannerPropertyTest, DpPlusOnRandomRectWorlds) {
 }
 TEST(PlannerPropertyTest, DpPlusOnRandomGrids) { CheckPlanner(GridCases(), PlannerKind::kDpPlus); }
 
-// The issue asks for a path whenever visibility has one, including through
-// zero-width cracks between touching boxes, seams between a box and the
-// border, and passages narrower than a raster cell, all free under
-// core/collision.h. The conservative raster behind skeleton, dp and dp_plus
-// closes them (the tests above print how many such queries are missed).
+// A path whenever visibility has one, also through passages narrower than a
+// raster cell: the conservative raster behind skeleton, dp and dp_plus closes
+// them (the tests above print how many such queries are missed).
 TEST(PlannerPropertyTest, StrictCompletenessOnRandomRectWorlds) {
   // Sub-raster passages are settled by the planner's visibility fallback.
   for (PlannerKind kind : {PlannerKind::kSkeleton, PlannerKind::kDp, PlannerKind::kDpPlus}) {

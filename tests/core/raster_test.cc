@@ -37,6 +37,20 @@ RectWorld RandomWorld(std::mt19937* rng, double width, double height, int n) {
   return w;
 }
 
+TEST(RasterTest, PinchOnARasterVertexClosesTheDiagonal) {
+  // Two boxes touching only at (4, 4), a raster vertex: the cells beside the
+  // pinch, free by the open-box rule, are blocked so no diagonal step of the
+  // skeleton crosses it.
+  RectWorld w{"pinch", 8, 8, {Box{Vec2(0, 0), Vec2(4, 4)}, Box{Vec2(4, 4), Vec2(8, 8)}}};
+  auto r = RasterizeMap(w, 1.0);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_FALSE(r->Free(3, 4));
+  EXPECT_FALSE(r->Free(4, 3));
+  EXPECT_TRUE(r->Free(2, 5));
+  EXPECT_TRUE(r->Free(5, 2));
+  EXPECT_TRUE(r->Free(3, 5));
+}
+
 TEST(RasterTest, GridIsCopiedCellForCell) {
   OccupancyGrid g;
   g.name = "g";

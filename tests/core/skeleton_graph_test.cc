@@ -18,6 +18,7 @@
 #include "core/map_io.h"
 #include "core/raster.h"
 #include "core/scenario.h"
+#include "testing/brute_force.h"
 #include "testing/test_support.h"
 
 namespace dpnav {
@@ -84,17 +85,6 @@ void CheckGraph(const Built& b) {
   for (const Vec2& v : g.vertices()) EXPECT_TRUE(b.checker->PointFree(v));
 }
 
-// Independent segment test for rectangle worlds: bounds plus every box.
-bool BruteSegmentFree(const RectWorld& w, const Vec2& a, const Vec2& c) {
-  for (const Vec2& p : {a, c}) {
-    if (p.x() < 0 || p.y() < 0 || p.x() > w.width || p.y() > w.height) return false;
-  }
-  for (const Box& box : w.obstacles) {
-    if (box.Width() > 0 && box.Height() > 0 && SegmentEntersOpenBox(a, c, box)) return false;
-  }
-  return true;
-}
-
 void CheckPath(const Built& b, const Vec2& s, const Vec2& g, const Polyline& path) {
   ASSERT_GE(path.size(), 2u);
   EXPECT_EQ(path.front(), s);
@@ -105,10 +95,11 @@ void CheckPath(const Built& b, const Vec2& s, const Vec2& g, const Polyline& pat
   } else {
     for (size_t k = 1; k < path.size(); ++k) EXPECT_NE(path[k], path[k - 1]) << "duplicate point";
   }
-  if (const auto* w = std::get_if<RectWorld>(&b.map)) {
-    for (size_t k = 1; k < path.size(); ++k) {
-      EXPECT_TRUE(BruteSegmentFree(*w, path[k - 1], path[k])) << "segment " << k - 1;
-    }
+  // And by the independent checker (rectangle worlds: grids of resolution
+  // 0.05 put cell centres off the exact diagonals through vertices, which
+  // the checker's line tolerance absorbs and the exact oracle does not).
+  if (std::holds_alternative<RectWorld>(b.map)) {
+    EXPECT_TRUE(testing::IsValidPath(b.map, path).ok()) << testing::IsValidPath(b.map, path);
   }
 }
 

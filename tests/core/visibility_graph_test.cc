@@ -97,27 +97,31 @@ TEST(VisibilityGraphTest, UTrap) {
   EXPECT_EQ(s.path.size(), 5u);
 }
 
-TEST(VisibilityGraphTest, CrackBetweenTouchingBoxesIsUsed) {
+TEST(VisibilityGraphTest, TouchingBoxesFormOneWall) {
   // A wall across the whole world made of two boxes that touch along y = 5:
-  // the zero-width crack between them is free (core/collision.h).
+  // no robot passes between them (core/collision.h).
   const Map map = World(10, 10, {B(4, 0, 6, 5), B(4, 5, 6, 10)});
-  const Solved s = Solve(map, Vec2(1, 2), Vec2(9, 8));
+  EXPECT_EQ(Solve(map, Vec2(1, 2), Vec2(9, 8)).outcome, PlanOutcome::kNoPath);
+  // The same with a gap of 0.5 at the top: the way round the gap.
+  const Solved s = Solve(World(10, 10, {B(4, 0, 6, 5), B(4, 5, 6, 9.5)}), Vec2(1, 2), Vec2(9, 8));
   ASSERT_EQ(s.outcome, PlanOutcome::kOk);
-  EXPECT_NEAR(s.length, 6 * std::sqrt(2.0) + 2, 1e-12);
-  // Without the crack there is no way through (the wall also crosses the
-  // borders, so there is no seam along them either).
-  const Solved none =
-      Solve(World(10, 10, {B(4, -1, 6, 5.5), B(4, 5, 6, 11)}), Vec2(1, 2), Vec2(9, 8));
-  EXPECT_EQ(none.outcome, PlanOutcome::kNoPath);
+  EXPECT_NEAR(s.length, std::hypot(3, 7.5) + 2 + std::hypot(3, 1.5), 1e-12);
 }
 
-TEST(VisibilityGraphTest, BoxOnTheBorderLeavesAFreeSeam) {
-  // The box's left side lies on the map's left border: the seam x = 0 is in
-  // the closed map and outside the box's open interior, so it is free.
+TEST(VisibilityGraphTest, BoxFlushWithTheBorderClosesIt) {
+  // The box's left side lies on the map's left border: no way along x = 0,
+  // so the path goes round the box's right side.
   const Map map = World(10, 10, {B(0, 2, 4, 8)});
   const Solved s = Solve(map, Vec2(1, 1), Vec2(1, 9));
   ASSERT_EQ(s.outcome, PlanOutcome::kOk);
-  EXPECT_NEAR(s.length, 6 + 2 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(s.length, 6 + 2 * std::sqrt(10.0), 1e-12);
+}
+
+TEST(VisibilityGraphTest, CornerContactIsAPinch) {
+  // Two boxes touching only at (5, 5), a wall across the world with the
+  // borders: no way through the pinch.
+  const Map map = World(10, 10, {B(0, 0, 5, 5), B(5, 5, 10, 10)});
+  EXPECT_EQ(Solve(map, Vec2(1, 9), Vec2(9, 1)).outcome, PlanOutcome::kNoPath);
 }
 
 TEST(VisibilityGraphTest, StartAndGoalOnBoundaries) {
@@ -187,7 +191,7 @@ TEST(VisibilityGraphTest, GridWorldUnitsFollowResolutionAndOrigin) {
 }
 
 TEST(VisibilityGraphTest, NodesAreTheConvexCorners) {
-  // Rectangles: the free corners with a tangent quadrant, once each.
+  // Rectangles: the corners with exactly one blocked quadrant, once each.
   {
     const Map map =
         World(10, 10, {B(1, 1, 3, 3), B(2, 2, 5, 4), B(0, 6, 2, 8), B(5, 6, 7, 8), B(7, 6, 9, 8)});
@@ -204,11 +208,15 @@ TEST(VisibilityGraphTest, NodesAreTheConvexCorners) {
     // (3, 2): the first box's edge meets the second box's bottom edge there:
     // a concave corner of the union, never a turning point.
     EXPECT_FALSE(has(3, 2));
-    // On the left border: the seam x = 0 keeps its corners.
-    EXPECT_TRUE(has(0, 6) && has(0, 8) && has(2, 6) && has(2, 8));
-    // Touching boxes (5..7 and 7..9): the crack x = 7 keeps (7, 6) and (7, 8).
-    EXPECT_TRUE(has(7, 6) && has(7, 8) && has(5, 6) && has(9, 8));
-    EXPECT_EQ(nodes.size(), 16u);
+    // Flush with the left border: the box's corners there are no corners of
+    // the union (the outside covers the quadrants beyond them).
+    EXPECT_TRUE(has(2, 6) && has(2, 8));
+    EXPECT_FALSE(has(0, 6) || has(0, 8));
+    // Touching boxes (5..7 and 7..9) form one box 5..9: (7, 6) and (7, 8)
+    // lie on its edges.
+    EXPECT_TRUE(has(5, 6) && has(5, 8) && has(9, 6) && has(9, 8));
+    EXPECT_FALSE(has(7, 6) || has(7, 8));
+    EXPECT_EQ(nodes.size(), 12u);
   }
   // Grids: vertices with exactly one blocked cell around them.
   {

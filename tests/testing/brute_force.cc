@@ -83,35 +83,168 @@ bool MeetsOpenEdge(const Vec2& a, const Vec2& b, const Vec2& e0, const Vec2& e1)
 }
 
 // ---------------------------------------------------------------------------
-// Rectangle worlds.
+// Both kinds of map as a lattice of lines: cell (i, j) is the closed box
+// [xs[i], xs[i+1]] x [ys[j], ys[j+1]], blocked or not; cells beyond the
+// lines (the map's outside) are blocked. A grid's lines are its cell lines
+// (origin + k * resolution, as OccupancyGrid::CellBox). A rectangle world's
+// lines are the map's border and every box edge inside it (coordinate
+// compression): no box edge crosses a cell, so each cell lies inside a box or
+// its interior misses all boxes, and the union of the closed boxes and the
+// outside is exactly the union of the blocked cells. One rule then serves
+// both: a point on a line is blocked when the cells on both sides are, a
+// vertex when all four cells around it are or two diagonal ones alone are.
 
-bool RectPointFree(const RectWorld& w, const Vec2& p) {
-  if (!(p.x() >= 0 && p.x() <= w.width && p.y() >= 0 && p.y() <= w.height)) return false;
+struct Lattice {
+  std::vector<double> xs, ys;
+  std::vector<uint8_t> cells;  // (xs.size() - 1) * (ys.size() - 1), row-major.
+  int nx() const { return static_cast<int>(xs.size()) - 1; }
+  int ny() const { return static_cast<int>(ys.size()) - 1; }
+  bool Blocked(int i, int j) const {
+    return i < 0 || j < 0 || i >= nx() || j >= ny() ||
+           cells[static_cast<size_t>(j) * nx() + i] != 0;
+  }
+  Vec2 Vertex(int i, int j) const { return Vec2(xs[i], ys[j]); }
+};
+
+Lattice GridLattice(const OccupancyGrid& g) {
+  Lattice l;
+  for (int k = 0; k <= g.width; ++k) l.xs.push_back(g.origin.x() + k * g.resolution);
+  for (int k = 0; k <= g.height; ++k) l.ys.push_back(g.origin.y() + k * g.resolution);
+  l.cells = g.blocked;
+  return l;
+}
+
+Lattice RectLattice(const RectWorld& w) {
+  Lattice l;
+  l.xs = {0, w.width};
+  l.ys = {0, w.height};
   for (const Box& b : w.obstacles) {
-    if (b.min.x() < p.x() && p.x() < b.max.x() && b.min.y() < p.y() && p.y() < b.max.y()) {
-      return false;
+    for (double x : {b.min.x(), b.max.x()}) {
+      if (0 < x && x < w.width) l.xs.push_back(x);
+    }
+    for (double y : {b.min.y(), b.max.y()}) {
+      if (0 < y && y < w.height) l.ys.push_back(y);
+    }
+  }
+  for (auto* v : {&l.xs, &l.ys}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  l.cells.assign(static_cast<size_t>(l.nx()) * l.ny(), 0);
+  // The first line index >= v (clamped into the lattice).
+  auto line_at = [](const std::vector<double>& v, double c) {
+    return static_cast<int>(std::lower_bound(v.begin(), v.end(), c) - v.begin());
+  };
+  for (const Box& b : w.obstacles) {
+    if (!(b.max.x() > b.min.x() && b.max.y() > b.min.y())) continue;  // No interior.
+    const int i0 = line_at(l.xs, b.min.x()), i1 = line_at(l.xs, b.max.x());
+    const int j0 = line_at(l.ys, b.min.y()), j1 = line_at(l.ys, b.max.y());
+    // Cells i0 .. i1 - 1 lie within [min.x, max.x] (max.x beyond the map: all).
+    for (int j = j0; j < std::min(j1, l.ny()); ++j)
+      for (int i = i0; i < std::min(i1, l.nx()); ++i)
+        l.cells[static_cast<size_t>(j) * l.nx() + i] = 1;
+  }
+  return l;
+}
+
+Lattice MakeLattice(const Map& map) {
+  if (const auto* w = std::get_if<RectWorld>(&map)) return RectLattice(*w);
+  return GridLattice(std::get<OccupancyGrid>(map));
+}
+
+// Where v lies among the lines: on line *k, or strictly between *k and *k + 1
+// (v within [lines.front(), lines.back()]).
+void LocateOn(const std::vector<double>& lines, double v, int* k, bool* on) {
+  const auto it = std::lower_bound(lines.begin(), lines.end(), v);
+  if (it != lines.end() && *it == v) {
+    *k = static_cast<int>(it - lines.begin());
+    *on = true;
+  } else {
+    *k = static_cast<int>(it - lines.begin()) - 1;
+    *on = false;
+  }
+}
+
+bool LatticeVertexFree(const Lattice& l, int i, int j) {
+  const bool sw = l.Blocked(i - 1, j - 1), se = l.Blocked(i, j - 1);
+  const bool nw = l.Blocked(i - 1, j), ne = l.Blocked(i, j);
+  if (sw && se && nw && ne) return false;
+  if (sw && ne && !se && !nw) return false;
+  if (se && nw && !sw && !ne) return false;
+  return true;
+}
+
+bool LatticePointFree(const Lattice& l, const Vec2& p) {
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
+  if (!(p.x() >= l.xs.front() && p.x() <= l.xs.back() && p.y() >= l.ys.front() &&
+        p.y() <= l.ys.back())) {
+    return false;
+  }
+  int i, j;
+  bool on_x, on_y;
+  LocateOn(l.xs, p.x(), &i, &on_x);
+  LocateOn(l.ys, p.y(), &j, &on_y);
+  if (on_x && on_y) return LatticeVertexFree(l, i, j);
+  if (on_x) return !(l.Blocked(i - 1, j) && l.Blocked(i, j));
+  if (on_y) return !(l.Blocked(i, j - 1) && l.Blocked(i, j));
+  return !l.Blocked(i, j);
+}
+
+bool LatticeSegmentFree(const Lattice& l, const Vec2& a, const Vec2& b) {
+  if (!LatticePointFree(l, a) || !LatticePointFree(l, b)) return false;
+  if (a == b) return true;
+  const double minx = std::min(a.x(), b.x()), maxx = std::max(a.x(), b.x());
+  const double miny = std::min(a.y(), b.y()), maxy = std::max(a.y(), b.y());
+  // Slack for the rounded y-range of the segment within a column; the exact
+  // tests below decide.
+  const double slack = 1e-9 * (std::abs(l.ys.front()) + std::abs(l.ys.back()) + 1);
+  auto cell_index = [](const std::vector<double>& v, double c) {
+    return static_cast<int>(std::upper_bound(v.begin(), v.end(), c) - v.begin()) - 1;
+  };
+  const int i0 = std::max(0, cell_index(l.xs, minx) - 1);
+  const int i1 = std::min(l.nx() - 1, cell_index(l.xs, maxx) + 1);
+  auto meets_cell_features = [&](int i, int j) {
+    const Vec2 lo = l.Vertex(i, j), hi = l.Vertex(i + 1, j + 1);
+    if (l.Blocked(i, j)) {
+      if (SegmentMeetsOpenBox(a, b, lo, hi)) return true;
+      // The cell's sides shared with another blocked cell (or the outside).
+      if (l.Blocked(i - 1, j) && MeetsOpenEdge(a, b, lo, Vec2(lo.x(), hi.y()))) return true;
+      if (l.Blocked(i + 1, j) && MeetsOpenEdge(a, b, Vec2(hi.x(), lo.y()), hi)) return true;
+      if (l.Blocked(i, j - 1) && MeetsOpenEdge(a, b, lo, Vec2(hi.x(), lo.y()))) return true;
+      if (l.Blocked(i, j + 1) && MeetsOpenEdge(a, b, Vec2(lo.x(), hi.y()), hi)) return true;
+    }
+    for (int di = 0; di <= 1; ++di) {
+      for (int dj = 0; dj <= 1; ++dj) {
+        if (!LatticeVertexFree(l, i + di, j + dj) && OnSegment(a, b, l.Vertex(i + di, j + dj))) {
+          return true;
+        }
+      }
+    }
+    return false;
+  };
+  for (int i = i0; i <= i1; ++i) {
+    double ylo = miny, yhi = maxy;
+    if (a.x() != b.x()) {
+      const double x0 = std::max(l.xs[i], minx), x1 = std::min(l.xs[i + 1], maxx);
+      if (x0 > x1) continue;
+      const double slope = (b.y() - a.y()) / (b.x() - a.x());
+      const double y0 = a.y() + (x0 - a.x()) * slope, y1 = a.y() + (x1 - a.x()) * slope;
+      ylo = std::max(miny, std::min(y0, y1));
+      yhi = std::min(maxy, std::max(y0, y1));
+    }
+    const int j0 = std::max(0, cell_index(l.ys, ylo - slack) - 1);
+    const int j1 = std::min(l.ny() - 1, cell_index(l.ys, yhi + slack) + 1);
+    for (int j = j0; j <= j1; ++j) {
+      if (meets_cell_features(i, j)) return false;
     }
   }
   return true;
 }
 
-bool RectSegmentFree(const RectWorld& w, const Vec2& a, const Vec2& b) {
-  if (!RectPointFree(w, a) || !RectPointFree(w, b)) return false;
-  for (const Box& o : w.obstacles) {
-    if (!(o.max.x() > o.min.x() && o.max.y() > o.min.y())) continue;  // No interior.
-    if (SegmentMeetsOpenBox(a, b, o.min, o.max)) return false;
-  }
-  return true;
-}
-
-// ---------------------------------------------------------------------------
 // Grids. Lattice line k lies at origin + k * resolution (as OccupancyGrid::CellBox).
 
 double LineX(const OccupancyGrid& g, int k) { return g.origin.x() + k * g.resolution; }
 double LineY(const OccupancyGrid& g, int k) { return g.origin.y() + k * g.resolution; }
-Vec2 Vertex(const OccupancyGrid& g, int i, int j) {
-  return g.origin + Vec2(i * g.resolution, j * g.resolution);
-}
 
 // Where v lies among the lattice lines line(k): on line *k, or strictly
 // between line(*k) and line(*k + 1).
@@ -136,72 +269,8 @@ void Locate(double v, double origin, double res, LineFn line, int* k, bool* on) 
   *on = false;
 }
 
-bool VertexFreeAt(const OccupancyGrid& g, int i, int j) {
-  const bool sw = g.Blocked(i - 1, j - 1), se = g.Blocked(i, j - 1);
-  const bool nw = g.Blocked(i - 1, j), ne = g.Blocked(i, j);
-  if (sw && se && nw && ne) return false;
-  if (sw && ne && !se && !nw) return false;
-  if (se && nw && !sw && !ne) return false;
-  return true;
-}
-
 bool GridPointFree(const OccupancyGrid& g, const Vec2& p) {
-  if (!(p.x() >= LineX(g, 0) && p.x() <= LineX(g, g.width) && p.y() >= LineY(g, 0) &&
-        p.y() <= LineY(g, g.height))) {
-    return false;
-  }
-  int i, j;
-  bool on_x, on_y;
-  Locate(
-      p.x(), g.origin.x(), g.resolution, [&](int k) { return LineX(g, k); }, &i, &on_x);
-  Locate(
-      p.y(), g.origin.y(), g.resolution, [&](int k) { return LineY(g, k); }, &j, &on_y);
-  if (on_x && on_y) return VertexFreeAt(g, i, j);
-  if (on_x) return !(g.Blocked(i - 1, j) && g.Blocked(i, j));
-  if (on_y) return !(g.Blocked(i, j - 1) && g.Blocked(i, j));
-  return !g.Blocked(i, j);
-}
-
-bool GridSegmentFree(const OccupancyGrid& g, const Vec2& a, const Vec2& b) {
-  if (!GridPointFree(g, a) || !GridPointFree(g, b)) return false;
-  if (a == b) return true;
-  const double res = g.resolution;
-  auto idx = [&](double v, double o) { return static_cast<int>(std::floor((v - o) / res)); };
-  const int i0 = std::max(-1, idx(std::min(a.x(), b.x()), g.origin.x()) - 2);
-  const int i1 = std::min(g.width, idx(std::max(a.x(), b.x()), g.origin.x()) + 2);
-  const int j0 = std::max(-1, idx(std::min(a.y(), b.y()), g.origin.y()) - 2);
-  const int j1 = std::min(g.height, idx(std::max(a.y(), b.y()), g.origin.y()) + 2);
-  // A cheap, generous filter: only features within 1.5 cells of the line
-  // can meet the segment (the exact tests decide).
-  const Vec2 d = b - a;
-  const double len = d.norm();
-  auto near = [&](const Vec2& c) {
-    return std::abs(d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x())) <= 1.5 * res * len;
-  };
-  for (int j = j0; j <= j1; ++j) {
-    for (int i = i0; i <= i1; ++i) {
-      const Vec2 v = Vertex(g, i, j);
-      // Cell (i, j).
-      if (g.Blocked(i, j)) {
-        const Vec2 hi = Vertex(g, i + 1, j + 1);
-        if (near(0.5 * (v + hi)) && SegmentMeetsOpenBox(a, b, v, hi)) return false;
-      }
-      if (i < 0 || j < 0 || i > g.width || j > g.height || !near(v)) continue;
-      // Vertex (i, j).
-      if (!VertexFreeAt(g, i, j) && OnSegment(a, b, v)) return false;
-      // The edge up from the vertex, between cells (i - 1, j) and (i, j).
-      if (j < g.height && g.Blocked(i - 1, j) && g.Blocked(i, j) &&
-          MeetsOpenEdge(a, b, v, Vertex(g, i, j + 1))) {
-        return false;
-      }
-      // The edge right of the vertex, between cells (i, j - 1) and (i, j).
-      if (i < g.width && g.Blocked(i, j - 1) && g.Blocked(i, j) &&
-          MeetsOpenEdge(a, b, v, Vertex(g, i + 1, j))) {
-        return false;
-      }
-    }
-  }
-  return true;
+  return LatticePointFree(GridLattice(g), p);
 }
 
 }  // namespace
@@ -223,28 +292,23 @@ int ExactOrientation(const Vec2& a, const Vec2& b, const Vec2& c) {
   return 0;
 }
 
-bool BrutePointFree(const Map& map, const Vec2& p) {
-  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return false;
-  if (const auto* w = std::get_if<RectWorld>(&map)) return RectPointFree(*w, p);
-  return GridPointFree(std::get<OccupancyGrid>(map), p);
-}
+bool BrutePointFree(const Map& map, const Vec2& p) { return LatticePointFree(MakeLattice(map), p); }
 
 bool BruteSegmentFree(const Map& map, const Vec2& a, const Vec2& b) {
-  if (!BrutePointFree(map, a) || !BrutePointFree(map, b)) return false;
-  if (const auto* w = std::get_if<RectWorld>(&map)) return RectSegmentFree(*w, a, b);
-  return GridSegmentFree(std::get<OccupancyGrid>(map), a, b);
+  return LatticeSegmentFree(MakeLattice(map), a, b);
 }
 
 absl::Status IsValidPath(const Map& map, const Polyline& path) {
   if (path.empty()) return absl::FailedPreconditionError("empty path");
+  const Lattice lattice = MakeLattice(map);
   for (size_t k = 0; k < path.size(); ++k) {
-    if (!BrutePointFree(map, path[k])) {
+    if (!LatticePointFree(lattice, path[k])) {
       return absl::FailedPreconditionError(
           absl::StrCat("point ", k, " ", Pt(path[k]), " is not free"));
     }
   }
   for (size_t k = 0; k + 1 < path.size(); ++k) {
-    if (!BruteSegmentFree(map, path[k], path[k + 1])) {
+    if (!LatticeSegmentFree(lattice, path[k], path[k + 1])) {
       return absl::FailedPreconditionError(
           absl::StrCat("segment ", k, " ", Pt(path[k]), " -> ", Pt(path[k + 1]), " is not free"));
     }
@@ -325,7 +389,38 @@ RectWorld RandomRectWorld(uint64_t seed, const RandomRectOptions& o) {
       b.max = b.max.cwiseMin(Vec2(w.width, w.height));
     }
     if (b.min.x() > b.max.x() || b.min.y() > b.max.y()) continue;
-    w.obstacles.push_back(b);
+    // Walls drawn from pieces: the box split into 2 to 4 touching parts
+    // along one axis (at lattice points, so the parts share their edges).
+    if (chance(o.split_probability) && b.Width() > 0 && b.Height() > 0) {
+      const int axis = chance(0.5) ? 0 : 1;
+      const int parts = std::uniform_int_distribution<int>(2, 4)(rng);
+      std::vector<double> cuts{b.min[axis], b.max[axis]};
+      for (int c = 1; c < parts; ++c) {
+        const double v = snap(uni(b.min[axis], b.max[axis]));
+        if (v > b.min[axis] && v < b.max[axis]) cuts.push_back(v);
+      }
+      std::sort(cuts.begin(), cuts.end());
+      cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+      for (size_t c = 0; c + 1 < cuts.size(); ++c) {
+        Box piece = b;
+        piece.min[axis] = cuts[c];
+        piece.max[axis] = cuts[c + 1];
+        w.obstacles.push_back(piece);
+      }
+    } else {
+      w.obstacles.push_back(b);
+    }
+    // A box touching this one only at a corner (a pinch between them).
+    if (chance(o.corner_contact_probability) && b.Width() > 0 && b.Height() > 0) {
+      const double cw =
+          std::max(snap(uni(o.min_box, o.max_box) / 2), o.lattice > 0 ? o.lattice : 1.0);
+      const double ch =
+          std::max(snap(uni(o.min_box, o.max_box) / 2), o.lattice > 0 ? o.lattice : 1.0);
+      const bool right = chance(0.5), up = chance(0.5);
+      const Vec2 c(right ? b.max.x() : b.min.x(), up ? b.max.y() : b.min.y());
+      const Vec2 far = c + Vec2(right ? cw : -cw, up ? ch : -ch);
+      w.obstacles.push_back(Box{c.cwiseMin(far), c.cwiseMax(far)});
+    }
   }
   return w;
 }
@@ -359,6 +454,7 @@ std::optional<Vec2> RandomFreePoint(const Map& map, std::mt19937_64& rng) {
   auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
   const auto* w = std::get_if<RectWorld>(&map);
   const auto* g = std::get_if<OccupancyGrid>(&map);
+  const Lattice lattice = MakeLattice(map);
   for (int attempt = 0; attempt < 4000; ++attempt) {
     Vec2 p;
     if (w != nullptr) {
@@ -413,7 +509,7 @@ std::optional<Vec2> RandomFreePoint(const Map& map, std::mt19937_64& rng) {
           break;
       }
     }
-    if (BrutePointFree(map, p)) return p;
+    if (LatticePointFree(lattice, p)) return p;
   }
   return std::nullopt;
 }

@@ -3,14 +3,17 @@
 // validator built on it, grid connectivity by BFS, and seeded generators of
 // random rectangle worlds, grids and free points for property tests.
 //
-// The semantics re-implemented here: a point is free when it lies in the
-// map's closed bounds and not in an obstacle's open interior; a segment is
-// free when all its points are. Rectangle worlds: the obstacles are open
-// boxes (touching, sliding along edges and zero-width cracks between touching
-// boxes are free). Grids: the obstacle is the union of the closed blocked
-// cells with the map's outside blocked, so a point on an edge is blocked when
-// both cells beside it are, and a vertex when all four cells around it are or
-// when it is a diagonal pinch (two blocked cells touching only there).
+// The semantics re-implemented here (core/collision.h): the blocked set is
+// the union of the closed obstacles (boxes, or blocked cells) and the map's
+// outside. A point is free when it lies in the map's closed bounds, not in
+// the interior of that union and not at a pinch (two pieces of it touching
+// only diagonally); a segment is free when all its points are. Both kinds of
+// map are checked the same way, as a lattice of blocked and free cells: a
+// grid's own cells, or for a rectangle world the cells between all box edges
+// (coordinate compression), so that touching boxes form one wall without
+// any reference to seams. A point on a cell edge is blocked when both cells
+// beside it are, a vertex when all four cells around it are or when two
+// diagonal ones alone are.
 //
 // Everything is exact: orientation signs use error-free double expansions
 // (fma), and grid lattice coordinates are compared exactly (a point is on a
@@ -53,9 +56,13 @@ struct RandomRectOptions {
   int min_obstacles = 1, max_obstacles = 12;
   double min_box = 2, max_box = 30;  // Box sides, before clipping.
   // Coordinates are multiples of `lattice` (0: continuous), so boxes touch,
-  // overlap, share corners and leave zero-width cracks.
+  // overlap and share corners.
   double lattice = 1;
   double border_probability = 0.15;  // Per box side: snap it onto the map border.
+  // Walls from pieces: per box, the chance that it is split into 2 to 4
+  // touching parts, and that a box touching it only at a corner is added.
+  double split_probability = 0.25;
+  double corner_contact_probability = 0.15;
 };
 RectWorld RandomRectWorld(uint64_t seed, const RandomRectOptions& options = {});
 
