@@ -71,7 +71,8 @@ constexpr double kOnSegmentRel = 1e-14;
 }  // namespace
 
 RectCollisionChecker::RectCollisionChecker(const RectWorld& world)
-    : CollisionChecker(Box{Vec2(0, 0), Vec2(world.width, world.height)}) {
+    : CollisionChecker(Box{world.origin, world.origin + Vec2(world.width, world.height)}),
+      origin_(world.origin) {
   for (const Box& b : world.obstacles) {
     // Degenerate boxes have no interior and never block.
     if (b.Width() > 0 && b.Height() > 0) obstacles_.push_back(b);
@@ -95,10 +96,10 @@ RectCollisionChecker::RectCollisionChecker(const RectWorld& world)
 
 void RectCollisionChecker::ForBuckets(const Vec2& lo, const Vec2& hi, double margin,
                                       const std::function<void(size_t)>& f) const {
-  const int i0 = BucketOf(lo.x() - margin * bucket_w_, bucket_w_, nx_);
-  const int i1 = BucketOf(hi.x() + margin * bucket_w_, bucket_w_, nx_);
-  const int j0 = BucketOf(lo.y() - margin * bucket_h_, bucket_h_, ny_);
-  const int j1 = BucketOf(hi.y() + margin * bucket_h_, bucket_h_, ny_);
+  const int i0 = BucketOf(lo.x() - origin_.x() - margin * bucket_w_, bucket_w_, nx_);
+  const int i1 = BucketOf(hi.x() - origin_.x() + margin * bucket_w_, bucket_w_, nx_);
+  const int j0 = BucketOf(lo.y() - origin_.y() - margin * bucket_h_, bucket_h_, ny_);
+  const int j1 = BucketOf(hi.y() - origin_.y() + margin * bucket_h_, bucket_h_, ny_);
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) f(static_cast<size_t>(j) * nx_ + i);
 }
@@ -128,7 +129,6 @@ RectCollisionChecker::Buckets RectCollisionChecker::Index(const std::vector<Box>
 // outside) cover around them: all four (interior) or two diagonal ones (a
 // pinch) block the corner.
 void RectCollisionChecker::FindSeamsAndCorners() {
-  const double width = bounds().max.x(), height = bounds().max.y();
   std::vector<uint32_t> seen(obstacles_.size(), 0);
   uint32_t stamp = 0;
   std::vector<std::pair<double, double>> cover;
@@ -140,12 +140,12 @@ void RectCollisionChecker::FindSeamsAndCorners() {
       for (int side = 0; side < 2; ++side) {
         // side 0: the low edge (the box lies on its high side); 1: the high edge.
         const double c = side == 0 ? b.min[across] : b.max[across];
-        const double limit = across == 0 ? width : height;
-        if (c < 0 || c > limit) continue;  // Outside the map: nothing to decide.
+        const double first = bounds().min[across], last = bounds().max[across];
+        if (c < first || c > last) continue;  // Outside the map: nothing to decide.
         const double lo = b.min[along], hi = b.max[along];
         cover.clear();
         // The outside of the map covers the far side of an edge on the border.
-        if ((side == 0 && c <= 0) || (side == 1 && c >= limit)) {
+        if ((side == 0 && c <= first) || (side == 1 && c >= last)) {
           cover.emplace_back(-INFINITY, INFINITY);
         } else {
           ++stamp;
@@ -208,11 +208,12 @@ void RectCollisionChecker::FindSeamsAndCorners() {
   };
   std::sort(corners.begin(), corners.end(), vless);
   corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+  const Box& in = bounds();
   const Box outside[4] = {
-      Box{Vec2(-INFINITY, -INFINITY), Vec2(0, INFINITY)},
-      Box{Vec2(width, -INFINITY), Vec2(INFINITY, INFINITY)},
-      Box{Vec2(-INFINITY, -INFINITY), Vec2(INFINITY, 0)},
-      Box{Vec2(-INFINITY, height), Vec2(INFINITY, INFINITY)},
+      Box{Vec2(-INFINITY, -INFINITY), Vec2(in.min.x(), INFINITY)},
+      Box{Vec2(in.max.x(), -INFINITY), Vec2(INFINITY, INFINITY)},
+      Box{Vec2(-INFINITY, -INFINITY), Vec2(INFINITY, in.min.y())},
+      Box{Vec2(-INFINITY, in.max.y()), Vec2(INFINITY, INFINITY)},
   };
   for (const Vec2& c : corners) {
     const uint8_t q = CoveredQuadrants(c, outside);
@@ -231,8 +232,8 @@ uint8_t RectCollisionChecker::CoveredQuadrants(const Vec2& p, const Box (&outsid
                               (left && below ? 4 : 0) | (right && below ? 8 : 0));
   };
   for (const Box& o : outside) add(o);
-  const size_t bk =
-      static_cast<size_t>(BucketOf(p.y(), bucket_h_, ny_)) * nx_ + BucketOf(p.x(), bucket_w_, nx_);
+  const size_t bk = static_cast<size_t>(BucketOf(p.y() - origin_.y(), bucket_h_, ny_)) * nx_ +
+                    BucketOf(p.x() - origin_.x(), bucket_w_, nx_);
   for (uint32_t t = boxes_.start[bk]; t < boxes_.start[bk + 1]; ++t)
     add(obstacles_[boxes_.items[t]]);
   return q;
@@ -248,8 +249,8 @@ size_t RectCollisionChecker::BytesHeld() const {
 
 bool RectCollisionChecker::PointFree(const Vec2& p) const {
   if (!Inside(p)) return false;
-  const size_t b =
-      static_cast<size_t>(BucketOf(p.y(), bucket_h_, ny_)) * nx_ + BucketOf(p.x(), bucket_w_, nx_);
+  const size_t b = static_cast<size_t>(BucketOf(p.y() - origin_.y(), bucket_h_, ny_)) * nx_ +
+                   BucketOf(p.x() - origin_.x(), bucket_w_, nx_);
   for (uint32_t k = boxes_.start[b]; k < boxes_.start[b + 1]; ++k) {
     if (obstacles_[boxes_.items[k]].ContainsOpen(p)) return false;
   }
@@ -294,8 +295,8 @@ bool RectCollisionChecker::SegmentFree(const Vec2& a, const Vec2& b) const {
   // obstacle lies, in part, within one bucket interval, and the obstacle is
   // listed in every bucket its closed box meets; seams and blocked corners are
   // listed in every bucket they come near.
-  const double ua = a.x() / bucket_w_, va = a.y() / bucket_h_;
-  const double ub = b.x() / bucket_w_, vb = b.y() / bucket_h_;
+  const double ua = (a.x() - origin_.x()) / bucket_w_, va = (a.y() - origin_.y()) / bucket_h_;
+  const double ub = (b.x() - origin_.x()) / bucket_w_, vb = (b.y() - origin_.y()) / bucket_h_;
   const double du = ub - ua, dv = vb - va;
   int i = std::clamp(static_cast<int>(std::floor(ua)), 0, nx_ - 1);
   int j = std::clamp(static_cast<int>(std::floor(va)), 0, ny_ - 1);

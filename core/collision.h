@@ -89,6 +89,7 @@ class RectCollisionChecker final : public CollisionChecker {
   std::vector<Box> obstacles_;
   std::vector<Box> seams_;
   std::vector<Vec2> blocked_corners_;
+  Vec2 origin_{0, 0};  // Buckets count from the map's lower left corner.
   int nx_ = 1, ny_ = 1;
   double bucket_w_ = 1, bucket_h_ = 1;
   Buckets boxes_;

@@ -29,8 +29,7 @@ struct Box {
   }
   // True when the open interiors of the two boxes meet.
   bool InteriorsOverlap(const Box& o) const {
-    return min.x() < o.max.x() && o.min.x() < max.x() && min.y() < o.max.y() &&
-           o.min.y() < max.y();
+    return min.x() < o.max.x() && o.min.x() < max.x() && min.y() < o.max.y() && o.min.y() < max.y();
   }
   Box Grown(double r) const { return Box{min - Vec2(r, r), max + Vec2(r, r)}; }
 };

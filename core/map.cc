@@ -1,10 +1,10 @@
 #include "core/map.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
 #include "absl/strings/str_cat.h"
-#include "core/internal/distance_transform.h"
 
 namespace dpnav {
 
@@ -14,7 +14,7 @@ const std::string& MapName(const Map& map) {
 
 Box MapBounds(const Map& map) {
   if (const auto* w = std::get_if<RectWorld>(&map)) {
-    return Box{Vec2(0, 0), Vec2(w->width, w->height)};
+    return Box{w->origin, w->origin + Vec2(w->width, w->height)};
   }
   const auto& g = std::get<OccupancyGrid>(map);
   return Box{g.origin, g.origin + Vec2(g.width * g.resolution, g.height * g.resolution)};
@@ -30,14 +30,16 @@ bool FiniteCoord(double v) { return std::isfinite(v) && std::abs(v) <= kMaxCoord
 
 absl::Status ValidateRectWorld(const RectWorld& w) {
   if (!FiniteCoord(w.width) || !FiniteCoord(w.height) || w.width <= 0 || w.height <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "rectangle world: width and height must be finite and > 0 (got ", w.width, " x ",
-        w.height, ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("rectangle world: width and height must be finite and > 0 (got ", w.width,
+                     " x ", w.height, ")"));
+  }
+  if (!FiniteCoord(w.origin.x()) || !FiniteCoord(w.origin.y())) {
+    return absl::InvalidArgumentError("rectangle world: origin must be finite");
   }
   if (w.obstacles.size() > kMaxObstacles) {
-    return absl::ResourceExhaustedError(absl::StrCat("rectangle world: ", w.obstacles.size(),
-                                                     " obstacles exceed the limit of ",
-                                                     kMaxObstacles));
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "rectangle world: ", w.obstacles.size(), " obstacles exceed the limit of ", kMaxObstacles));
   }
   for (size_t k = 0; k < w.obstacles.size(); ++k) {
     const Box& b = w.obstacles[k];
@@ -62,8 +64,8 @@ absl::Status ValidateGrid(const OccupancyGrid& g) {
   const int64_t cells = int64_t{g.width} * g.height;
   if (cells > kMaxGridCells) {
     return absl::ResourceExhaustedError(absl::StrCat("grid: ", g.width, " x ", g.height,
-                                                     " cells exceed the limit of ",
-                                                     kMaxGridCells, " cells"));
+                                                     " cells exceed the limit of ", kMaxGridCells,
+                                                     " cells"));
   }
   if (!FiniteCoord(g.resolution) || g.resolution <= 0) {
     return absl::InvalidArgumentError(
@@ -76,8 +78,8 @@ absl::Status ValidateGrid(const OccupancyGrid& g) {
     return absl::InvalidArgumentError("grid: extent too large");
   }
   if (g.blocked.size() != static_cast<size_t>(cells)) {
-    return absl::InvalidArgumentError(absl::StrCat("grid: expected ", cells, " cells, got ",
-                                                   g.blocked.size()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("grid: expected ", cells, " cells, got ", g.blocked.size()));
   }
   return absl::OkStatus();
 }
@@ -103,32 +105,58 @@ absl::StatusOr<Map> InflateMap(const Map& map, double robot_radius) {
   const auto& g = std::get<OccupancyGrid>(map);
   const double r_cells = robot_radius / g.resolution;
   if (r_cells > std::max(g.width, g.height) * 2.0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "robot radius ", robot_radius, " is larger than the map itself"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("robot radius ", robot_radius, " is larger than the map itself"));
   }
-  // A cell is blocked when some blocked cell's square is closer than r to its
-  // square. min over e in {-1,0,1} of |d - e| = max(0, |d| - 1) per axis, so
-  // this is a dilation by the open disc of radius r (cell centres, exact EDT)
-  // followed by a dilation by the 3 x 3 square.
-  std::vector<double> d2 = internal::SquaredDistanceToBlocked(g.blocked, g.width, g.height);
-  const double r2 = r_cells * r_cells;
-  std::vector<uint8_t> disc(g.blocked.size());
-  for (size_t k = 0; k < d2.size(); ++k) disc[k] = d2[k] < r2 ? 1 : 0;
-  OccupancyGrid out = g;
-  for (int j = 0; j < g.height; ++j) {
-    for (int i = 0; i < g.width; ++i) {
-      bool b = false;
-      for (int dj = -1; dj <= 1 && !b; ++dj) {
-        const int jj = j + dj;
-        if (jj < 0 || jj >= g.height) continue;
-        for (int di = -1; di <= 1 && !b; ++di) {
-          const int ii = i + di;
-          if (ii < 0 || ii >= g.width) continue;
-          b = disc[static_cast<size_t>(jj) * g.width + ii] != 0;
-        }
+  // The blocked cells as maximal runs along rows, runs with the same extent
+  // in consecutive rows merged into one rectangle, each grown by r. The union
+  // of the grown boxes is the union of the cells grown by r whatever the
+  // decomposition; merging only keeps the count (and the seams) down.
+  RectWorld out;
+  out.name = g.name;
+  out.width = g.width * g.resolution;
+  out.height = g.height * g.resolution;
+  out.origin = g.origin;
+  struct Open {
+    int i0, i1, j0;  // Cells [i0, i1) of rows j0 .. the current one.
+  };
+  std::vector<Open> open, next;
+  std::vector<std::array<int, 4>> rects;  // i0, j0, i1, j1 (exclusive).
+  for (int j = 0; j <= g.height; ++j) {
+    next.clear();
+    size_t k = 0;  // Runs of row j, in order, matched against `open` (also in order).
+    for (int i = 0; j < g.height && i < g.width;) {
+      if (!g.Blocked(i, j)) {
+        ++i;
+        continue;
       }
-      out.blocked[static_cast<size_t>(j) * g.width + i] = b ? 1 : 0;
+      int e = i;
+      while (e < g.width && g.Blocked(e, j)) ++e;
+      while (k < open.size() && open[k].i0 < i) {
+        rects.push_back({open[k].i0, open[k].j0, open[k].i1, j});
+        ++k;
+      }
+      if (k < open.size() && open[k].i0 == i && open[k].i1 == e) {
+        next.push_back(open[k++]);
+      } else {
+        next.push_back({i, e, j});
+      }
+      i = e;
     }
+    for (; k < open.size(); ++k) rects.push_back({open[k].i0, open[k].j0, open[k].i1, j});
+    std::swap(open, next);
+  }
+  if (rects.size() > kMaxObstacles) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("grid: inflating by a robot radius gives ", rects.size(),
+                     " blocked rectangles, over the limit of ", kMaxObstacles));
+  }
+  out.obstacles.reserve(rects.size());
+  for (const auto& [i0, j0, i1, j1] : rects) {
+    // The same formula as OccupancyGrid::CellBox, so box edges are cell lines exactly.
+    const Vec2 lo = g.origin + Vec2(i0 * g.resolution, j0 * g.resolution);
+    const Vec2 hi = g.origin + Vec2(i1 * g.resolution, j1 * g.resolution);
+    out.obstacles.push_back(Box{lo, hi}.Grown(robot_radius));
   }
   return Map(std::move(out));
 }

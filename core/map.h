@@ -1,7 +1,9 @@
 // The two kinds of map dpnav plans on, in world coordinates.
 //
 // A RectWorld is the paper's model: the plane [0, width] x [0, height] with
-// closed axis-aligned obstacles (already grown by the robot). An OccupancyGrid
+// closed axis-aligned obstacles (already grown by the robot), shifted by
+// `origin` (always (0, 0) in the JSON and proto forms; an inflated grid keeps
+// its grid's origin). An OccupancyGrid
 // is a raster of unit squares scaled by `resolution` and shifted by `origin`:
 // cell (i, j) covers [ox + i*res, ox + (i+1)*res] x [oy + j*res, oy + (j+1)*res],
 // row j = 0 lowest y. MovingAI maps use origin (0, 0) and resolution 1 with row
@@ -28,6 +30,7 @@ struct RectWorld {
   double width = 0;
   double height = 0;
   std::vector<Box> obstacles;
+  Vec2 origin{0, 0};  // The map is [origin, origin + (width, height)].
 };
 
 struct OccupancyGrid {
@@ -54,7 +57,7 @@ struct OccupancyGrid {
 using Map = std::variant<RectWorld, OccupancyGrid>;
 
 // Limits on what dpnav accepts (documented in README.md).
-inline constexpr int64_t kMaxGridCells = int64_t{1} << 26;   // 67M cells (8192^2).
+inline constexpr int64_t kMaxGridCells = int64_t{1} << 26;    // 67M cells (8192^2).
 inline constexpr int64_t kMaxRasterCells = int64_t{1} << 24;  // 16.7M cells.
 inline constexpr size_t kMaxObstacles = 100000;
 
@@ -64,8 +67,12 @@ Box MapBounds(const Map& map);
 // Checks sizes, finiteness and limits; a clear INVALID_ARGUMENT otherwise.
 absl::Status ValidateMap(const Map& map);
 // A map grown by `robot_radius` (>= 0): boxes grow by r on each side (a
-// conservative cover of the disc's Minkowski sum); grid cells are blocked when
-// a blocked cell lies closer than r (exact Euclidean distance between squares).
+// conservative cover of the disc's Minkowski sum: exact along edges, over by
+// at most (sqrt(2) - 1) r < 0.42 r at convex corners). A grid with r > 0
+// becomes a RectWorld over the same extent whose boxes are its blocked cells
+// (merged into maximal rectangles) grown by r, with the same bound: a
+// corridor w cells wide stays open while 2r < w cells. r = 0 returns the map
+// unchanged.
 absl::StatusOr<Map> InflateMap(const Map& map, double robot_radius);
 
 }  // namespace dpnav

@@ -5,10 +5,10 @@
 
 #include <cstdint>
 #include <string>
-#include "absl/strings/string_view.h"
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "core/geometry.h"
 
 namespace dpnav {
@@ -37,10 +37,10 @@ absl::StatusOr<PlannerKind> ParsePlannerKind(absl::string_view name);
 // Parameters of the DP refinement (paper III.2). Zero means "the planner's
 // default": the paper's W = 3 and c = 100 mm scaled to the map (see planner.cc).
 struct DpOptions {
-  int window = 0;         // W of the W x W candidate grid (odd, 1..kMaxWindow).
-  double cell_size = 0;   // c, in world units.
+  int window = 0;        // W of the W x W candidate grid (odd, 1..kMaxWindow).
+  double cell_size = 0;  // c, in world units.
   int max_iterations = 0;
-  double tolerance = 0;   // Stop when an iteration improves less than this.
+  double tolerance = 0;  // Stop when an iteration improves less than this.
 };
 inline constexpr int kMaxWindow = 15;
 inline constexpr int kMaxDpIterations = 10000;
@@ -66,7 +66,7 @@ struct PlanCounters {
 struct PlanResult {
   PlanOutcome outcome = PlanOutcome::kNoPath;
   std::string message;
-  Polyline path;              // Start to goal, world coordinates.
+  Polyline path;  // Start to goal, world coordinates.
   double length = 0;
   double initial_length = 0;  // The skeleton path before refinement.
   bool goal_adjusted = false;
@@ -74,8 +74,8 @@ struct PlanResult {
   // exact visibility graph supplied the initial path.
   bool visibility_fallback = false;
   Vec2 goal_used{0, 0};
-  double search_us = 0;       // Graph search (skeleton or visibility).
-  double refine_us = 0;       // DP refinement.
+  double search_us = 0;  // Graph search (skeleton or visibility).
+  double refine_us = 0;  // DP refinement.
   double total_us = 0;
   PlanCounters counters;
 

@@ -118,12 +118,8 @@ absl::StatusOr<DpOptions> ResolveDpOptions(const PreparedMap& map, PlannerKind p
   const double longer = std::max(bounds.Width(), bounds.Height());
   if (o.window == 0) o.window = 3;
   if (o.cell_size == 0) {
-    // The paper's 100 mm on a 13 m plane; grids: one cell.
-    if (std::holds_alternative<RectWorld>(map.map())) {
-      o.cell_size = longer / 130.0;
-    } else {
-      o.cell_size = std::get<OccupancyGrid>(map.map()).resolution;
-    }
+    // The paper's 100 mm on a 13 m plane; grids (inflated or not): one cell.
+    o.cell_size = map.grid_resolution() > 0 ? map.grid_resolution() : longer / 130.0;
   }
   if (o.cell_size > longer) {
     return absl::InvalidArgumentError(

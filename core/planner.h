@@ -13,8 +13,7 @@ namespace dpnav {
 // Validates the request (INVALID_ARGUMENT, START_/GOAL_OUTSIDE_MAP,
 // START_/GOAL_OCCUPIED), applies the goal tolerance, runs the planner and
 // fills timings and counters. Never throws; a failure is a typed outcome.
-PlanResult Plan(const PreparedMap& map, const PlanRequest& request,
-                const StopCondition& stop = {});
+PlanResult Plan(const PreparedMap& map, const PlanRequest& request, const StopCondition& stop = {});
 
 // DpOptions with defaults filled in for `map` (paper: W = 3, c = 100 mm on a
 // 13 m plane, i.e. c = 1/130 of the map's longer side unless given).

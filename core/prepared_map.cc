@@ -19,7 +19,14 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> PreparedMap::Create(
   prepared->options_ = options;
   DPNAV_ASSIGN_OR_RETURN(prepared->map_, InflateMap(map, options.robot_radius));
   prepared->checker_ = MakeCollisionChecker(prepared->map_);
-  DPNAV_ASSIGN_OR_RETURN(Raster raster, RasterizeMap(prepared->map_, options.raster_resolution));
+  double raster_resolution = options.raster_resolution;
+  if (const auto* g = std::get_if<OccupancyGrid>(&map)) {
+    prepared->grid_resolution_ = g->resolution;
+    // Grids are rasterised on their own cells, or finer when inflated.
+    raster_resolution =
+        options.robot_radius > 0 ? InflatedGridRasterResolution(*g, options.robot_radius) : 0;
+  }
+  DPNAV_ASSIGN_OR_RETURN(Raster raster, RasterizeMap(prepared->map_, raster_resolution));
   if (stop.ShouldStop()) return absl::DeadlineExceededError("map preparation stopped");
   DPNAV_ASSIGN_OR_RETURN(prepared->skeleton_,
                          SkeletonGraph::Build(raster, *prepared->checker_, options.skeleton, stop));
@@ -55,6 +62,22 @@ const VisibilityGraph& PreparedMap::visibility() const {
     visibility_ready_.store(true, std::memory_order_release);
   });
   return *visibility_;
+}
+
+double InflatedGridRasterResolution(const OccupancyGrid& grid, double robot_radius) {
+  const double r = robot_radius / grid.resolution;  // In cells.
+  // The narrowest corridor left open: w cells with 2r < w.
+  const double w = std::floor(2 * r) + 1;
+  const double cells = static_cast<double>(grid.width) * grid.height;
+  int k = 2;
+  // Raster columns are aligned with the cell lines, 1/k wide: the first free
+  // one beside a wall starts at ceil(r k) / k, and it must end by w - r.
+  while (k < 16 && std::ceil(r * k) + 1 > k * (w - r) &&
+         cells * (k + 1) * (k + 1) <= static_cast<double>(kMaxInflatedGridRasterCells)) {
+    ++k;
+  }
+  while (k > 1 && cells * k * k > static_cast<double>(kMaxInflatedGridRasterCells)) --k;
+  return grid.resolution / k;
 }
 
 namespace {

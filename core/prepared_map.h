@@ -21,8 +21,10 @@
 namespace dpnav {
 
 struct PrepareOptions {
-  double robot_radius = 0;       // World units; the map is inflated by it.
-  double raster_resolution = 0;  // Rectangle worlds; 0 = DefaultRasterResolution.
+  double robot_radius = 0;  // World units; the map is inflated by it.
+  // Rectangle worlds; 0 = DefaultRasterResolution. Grids use their own cells
+  // at r = 0 and InflatedGridRasterResolution for r > 0.
+  double raster_resolution = 0;
   SkeletonOptions skeleton;
 };
 
@@ -35,13 +37,26 @@ struct PrepareStats {
   size_t bytes_held = 0;
 };
 
+// The skeleton raster's resolution for a grid of cell size `resolution`
+// inflated by `robot_radius` > 0: the cell split into k parts, k the least
+// (from 2) for which every corridor of the narrowest width w (in cells) that
+// the radius leaves open (2r < w) keeps a free raster column, at most 16 and
+// at most kMaxInflatedGridRasterCells raster cells in all. A corridor the
+// raster still closes is found by the planner's visibility fallback.
+inline constexpr int64_t kMaxInflatedGridRasterCells = int64_t{1} << 22;
+double InflatedGridRasterResolution(const OccupancyGrid& grid, double robot_radius);
+
 class PreparedMap {
  public:
   static absl::StatusOr<std::shared_ptr<const PreparedMap>> Create(const Map& map,
                                                                    const PrepareOptions& options,
                                                                    const StopCondition& stop = {});
 
-  const Map& map() const { return map_; }  // Inflated by the robot radius.
+  // Inflated by the robot radius (a grid with r > 0 becomes a RectWorld).
+  const Map& map() const { return map_; }
+  // The cell size of the map as given when it is a grid (also when inflated
+  // into a RectWorld), else 0.
+  double grid_resolution() const { return grid_resolution_; }
   const PrepareOptions& options() const { return options_; }
   const CollisionChecker& checker() const { return *checker_; }
   const SkeletonGraph& skeleton() const { return skeleton_; }
@@ -60,6 +75,7 @@ class PreparedMap {
   PreparedMap() = default;
 
   Map map_;
+  double grid_resolution_ = 0;
   PrepareOptions options_;
   std::unique_ptr<CollisionChecker> checker_;
   SkeletonGraph skeleton_;

@@ -87,7 +87,7 @@ absl::StatusOr<Raster> RasterizeRectWorld(const RectWorld& w, double resolution)
   r.width = std::max(1, static_cast<int>(fx));
   r.height = std::max(1, static_cast<int>(fy));
   r.resolution = res;
-  r.origin = Vec2(0, 0);
+  r.origin = w.origin;
   r.free.assign(static_cast<size_t>(r.width) * r.height, 1);
   const size_t W = static_cast<size_t>(r.width);
   // Cells reaching past the map's edge are not inside the map.
@@ -102,11 +102,13 @@ absl::StatusOr<Raster> RasterizeRectWorld(const RectWorld& w, double resolution)
       std::memset(&r.free[j * W], 0, W);
     }
   }
-  // Each box blocks the cell range it covers, row by row.
+  // Each box blocks the cell range it covers, row by row (in coordinates
+  // from the map's lower left corner).
+  const Vec2 o = w.origin;
   for (const Box& b : w.obstacles) {
     int i0, i1, j0, j1;
-    if (!CoveredRange(b.min.x(), b.max.x(), res, r.width, &i0, &i1)) continue;
-    if (!CoveredRange(b.min.y(), b.max.y(), res, r.height, &j0, &j1)) continue;
+    if (!CoveredRange(b.min.x() - o.x(), b.max.x() - o.x(), res, r.width, &i0, &i1)) continue;
+    if (!CoveredRange(b.min.y() - o.y(), b.max.y() - o.y(), res, r.height, &j0, &j1)) continue;
     for (int j = j0; j <= j1; ++j) std::memset(&r.free[j * W + i0], 0, i1 - i0 + 1);
   }
   // Pinches (boxes touching only at a corner) can fall on a raster vertex
@@ -117,8 +119,8 @@ absl::StatusOr<Raster> RasterizeRectWorld(const RectWorld& w, double resolution)
   for (const Vec2& c : checker.blocked_corners()) {
     int i0, i1, j0, j1;
     const double d = 1e-9 * res;
-    if (!CoveredRange(c.x() - d, c.x() + d, res, r.width, &i0, &i1)) continue;
-    if (!CoveredRange(c.y() - d, c.y() + d, res, r.height, &j0, &j1)) continue;
+    if (!CoveredRange(c.x() - o.x() - d, c.x() - o.x() + d, res, r.width, &i0, &i1)) continue;
+    if (!CoveredRange(c.y() - o.y() - d, c.y() - o.y() + d, res, r.height, &j0, &j1)) continue;
     for (int j = j0; j <= j1; ++j) std::memset(&r.free[j * W + i0], 0, i1 - i0 + 1);
   }
   return r;

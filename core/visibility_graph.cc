@@ -96,7 +96,7 @@ void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uin
     // Degenerate boxes have no interior and never block (as in collision.cc).
     if (b.Width() > 0 && b.Height() > 0) boxes.push_back(b);
   }
-  const Box bounds{Vec2(0, 0), Vec2(world.width, world.height)};
+  const Box bounds{world.origin, world.origin + Vec2(world.width, world.height)};
   std::vector<Vec2> corners;
   corners.reserve(boxes.size() * 4);
   for (const Box& b : boxes) {
@@ -111,10 +111,10 @@ void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uin
   corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
 
   const Box outside[4] = {
-      Box{Vec2(-kInf, -kInf), Vec2(0, kInf)},
-      Box{Vec2(world.width, -kInf), Vec2(kInf, kInf)},
-      Box{Vec2(-kInf, -kInf), Vec2(kInf, 0)},
-      Box{Vec2(-kInf, world.height), Vec2(kInf, kInf)},
+      Box{Vec2(-kInf, -kInf), Vec2(bounds.min.x(), kInf)},
+      Box{Vec2(bounds.max.x(), -kInf), Vec2(kInf, kInf)},
+      Box{Vec2(-kInf, -kInf), Vec2(kInf, bounds.min.y())},
+      Box{Vec2(-kInf, bounds.max.y()), Vec2(kInf, kInf)},
   };
   BoxBuckets buckets(boxes, bounds);
   for (const Vec2& c : corners) {

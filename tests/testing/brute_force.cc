@@ -116,14 +116,16 @@ Lattice GridLattice(const OccupancyGrid& g) {
 
 Lattice RectLattice(const RectWorld& w) {
   Lattice l;
-  l.xs = {0, w.width};
-  l.ys = {0, w.height};
+  const double x0 = w.origin.x(), x1 = w.origin.x() + w.width;
+  const double y0 = w.origin.y(), y1 = w.origin.y() + w.height;
+  l.xs = {x0, x1};
+  l.ys = {y0, y1};
   for (const Box& b : w.obstacles) {
     for (double x : {b.min.x(), b.max.x()}) {
-      if (0 < x && x < w.width) l.xs.push_back(x);
+      if (x0 < x && x < x1) l.xs.push_back(x);
     }
     for (double y : {b.min.y(), b.max.y()}) {
-      if (0 < y && y < w.height) l.ys.push_back(y);
+      if (y0 < y && y < y1) l.ys.push_back(y);
     }
   }
   for (auto* v : {&l.xs, &l.ys}) {
