@@ -209,6 +209,11 @@ TEST(GridRadiusTest, CorridorStaysOpenWhileTwoRIsBelowItsWidth) {
         if (2 * r < width) {
           ASSERT_TRUE(res.ok()) << PlanOutcomeName(res.outcome) << ": " << res.message;
           ExpectDiscClear(grid, res.path, r);
+          // The finer raster keeps the corridor in the skeleton itself (up
+          // to r = 0.3 w here; beyond, the visibility fallback may answer).
+          if (frac <= 0.3) {
+            EXPECT_FALSE(res.visibility_fallback);
+          }
           if (kind != PlannerKind::kSkeleton) {
             EXPECT_NEAR(res.length, 10, 1e-9);
           }
