@@ -129,7 +129,9 @@ TEST(PreparedMapConcurrency, RectWorldPlansEqualTheSingleThreadedOnes) {
   o.max_size = 100;
   o.min_obstacles = 8;
   o.max_obstacles = 12;
-  CheckConcurrentPlanningMatchesSerial(testing::RandomRectWorld(42, o), 42);
+  // (Seed 42 draws a box over the whole map since the worlds are drawn from
+  // touching pieces.)
+  CheckConcurrentPlanningMatchesSerial(testing::RandomRectWorld(43, o), 43);
 }
 
 TEST(PreparedMapConcurrency, GridPlansEqualTheSingleThreadedOnes) {
