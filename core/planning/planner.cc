@@ -44,10 +44,10 @@ PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpO
     result->counters.graph_vertices = map.skeleton().num_vertices();
     result->counters.graph_arcs = map.skeleton().num_arcs();
     // The conservative raster closes passages narrower than a raster cell
-    // (zero-width cracks between touching boxes, seams along the border), so
-    // on rectangle worlds the skeleton can miss paths the exact map has. The
-    // exact visibility graph settles those queries. Grids are rasterised cell
-    // for cell, so their skeleton keeps every passage and needs no fallback.
+    // (but of positive width: seams between touching pieces are blocked in
+    // the exact map too), so on rectangle worlds the skeleton can miss paths
+    // the exact map has. The exact visibility graph settles those queries. Grids are rasterised
+    // cell for cell, so their skeleton keeps every passage and needs no fallback.
     if (outcome == PlanOutcome::kNoPath && std::holds_alternative<RectWorld>(map.map())) {
       outcome = map.visibility().ShortestPath(req.start, goal, checker, stop, &initial,
                                               &result->counters);
@@ -228,12 +228,8 @@ absl::StatusOr<DpOptions> ResolveDpOptions(const PreparedMap& map, PlannerKind p
   const double longer = std::max(bounds.Width(), bounds.Height());
   if (o.window == 0) o.window = 3;
   if (o.cell_size == 0) {
-    // The paper's 100 mm on a 13 m plane; grids: one cell.
-    if (std::holds_alternative<RectWorld>(map.map())) {
-      o.cell_size = longer / 130.0;
-    } else {
-      o.cell_size = std::get<OccupancyGrid>(map.map()).resolution;
-    }
+    // The paper's 100 mm on a 13 m plane; grids (inflated or not): one cell.
+    o.cell_size = map.grid_resolution() > 0 ? map.grid_resolution() : longer / 130.0;
   }
   if (o.cell_size > longer) {
     return absl::InvalidArgumentError(

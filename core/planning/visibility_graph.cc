@@ -84,9 +84,11 @@ class BoxBuckets {
   std::vector<uint32_t> items_;
 };
 
-// Corner nodes of a rectangle world: free corners inside the map with at
-// least one tangent quadrant (the map's outside counts as four blocked
-// half-planes).
+// Corner nodes of a rectangle world: the convex corners of the union of the
+// closed boxes and the map's outside (four blocked half-planes), i.e. box
+// corners inside the map around which exactly one quadrant is blocked. A
+// corner where pieces meet (two or more quadrants blocked) is no corner of
+// the union, and a pinch (two diagonal ones) is not even free.
 void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uint8_t>* quads) {
   std::vector<Box> boxes;
   boxes.reserve(world.obstacles.size());
@@ -94,7 +96,7 @@ void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uin
     // Degenerate boxes have no interior and never block (as in collision.cc).
     if (b.Width() > 0 && b.Height() > 0) boxes.push_back(b);
   }
-  const Box bounds{Vec2(0, 0), Vec2(world.width, world.height)};
+  const Box bounds{world.origin, world.origin + Vec2(world.width, world.height)};
   std::vector<Vec2> corners;
   corners.reserve(boxes.size() * 4);
   for (const Box& b : boxes) {
@@ -109,19 +111,18 @@ void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uin
   corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
 
   const Box outside[4] = {
-      Box{Vec2(-kInf, -kInf), Vec2(0, kInf)},
-      Box{Vec2(world.width, -kInf), Vec2(kInf, kInf)},
-      Box{Vec2(-kInf, -kInf), Vec2(kInf, 0)},
-      Box{Vec2(-kInf, world.height), Vec2(kInf, kInf)},
+      Box{Vec2(-kInf, -kInf), Vec2(bounds.min.x(), kInf)},
+      Box{Vec2(bounds.max.x(), -kInf), Vec2(kInf, kInf)},
+      Box{Vec2(-kInf, -kInf), Vec2(kInf, bounds.min.y())},
+      Box{Vec2(-kInf, bounds.max.y()), Vec2(kInf, kInf)},
   };
   BoxBuckets buckets(boxes, bounds);
   for (const Vec2& c : corners) {
     LocalBlocking lb;
     for (const Box& o : outside) lb.AddBox(o, c);
     buckets.ForBoxesAt(c, [&](const Box& b) { lb.AddBox(b, c); });
-    if (lb.interior) continue;
-    const uint8_t q = lb.TangentQuadrants();
-    if (q == 0) continue;
+    const uint8_t q = lb.quadrants;
+    if (lb.interior || __builtin_popcount(q) != 1) continue;
     nodes->push_back(c);
     quads->push_back(q);
   }
