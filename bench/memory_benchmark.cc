@@ -88,7 +88,12 @@ void BM_Memory(benchmark::State& state, const std::string& path) {
     const PrepareStats& s = (*prepared)->stats();
     bytes_held = s.bytes_held;
     cells = static_cast<size_t>(s.raster_width) * s.raster_height;
-    const VisibilityGraph& vis = (*prepared)->visibility();
+    auto built = (*prepared)->visibility();
+    if (!built.ok()) {
+      state.SkipWithError(std::string(built.status().message()).c_str());
+      return;
+    }
+    const VisibilityGraph& vis = **built;
     heap2 = HeapInUse();
     vis_bytes = vis.BytesHeld();
     vis_nodes = vis.num_nodes();

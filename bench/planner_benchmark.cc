@@ -221,8 +221,8 @@ bool QualityFile(const std::string& name, const std::string& map_path, const std
   const PreparedMap& pm = **prepared;
   // The lazily built graphs are per-map preparation, not per-query work.
   const auto tv = std::chrono::steady_clock::now();
-  pm.visibility();
-  pm.refinement_visibility();
+  (void)pm.visibility();
+  (void)pm.refinement_visibility();
   const double vis_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tv).count();
   std::vector<Tally> tally(args.planners.size());

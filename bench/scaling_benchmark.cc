@@ -262,7 +262,7 @@ void BM_Query(benchmark::State& state, const Case* c, PlannerKind planner) {
   std::sort(us.begin(), us.end());
   SetMapCounters(state, *map);
   state.counters["vis_nodes"] =
-      map->visibility_built() ? static_cast<double>(map->visibility().num_nodes()) : 0;
+      map->visibility_built() ? static_cast<double>(map->visibility_if_built()->num_nodes()) : 0;
   state.counters["queries"] = static_cast<double>(c->queries.size());
   state.counters["failed"] = failed;
   state.counters["ratio_mean"] = rated > 0 ? ratio_sum / rated : 0;

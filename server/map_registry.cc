@@ -12,15 +12,18 @@ namespace {
 
 size_t PreparedBytes(const PreparedMap& p) {
   size_t bytes = p.stats().bytes_held;
-  if (p.visibility_built()) bytes += p.visibility().BytesHeld();
+  if (const VisibilityGraph* vis = p.visibility_if_built()) bytes += vis->BytesHeld();
   return bytes;
 }
 
 // Builds, before the map is cached, the visibility graph dp_plus (the default
 // planner) refines with, so its one-off cost (up to ~0.7 s on a 256x256 city
 // grid) lands on the preparation, not on the first PlanPath's deadline, and
-// the cache accounts for its bytes from the start.
-void WarmForPlanning(const PreparedMap& p) { p.refinement_visibility(); }
+// the cache accounts for its bytes from the start. Bound to the preparation's
+// stop (shutdown): a stopped build is simply made again by the first query.
+void WarmForPlanning(const PreparedMap& p, const StopCondition& stop) {
+  (void)p.refinement_visibility(stop);
+}
 
 // Waits for `done`, giving up when `stop` fires.
 absl::Status Await(const absl::Notification& done, const StopCondition& stop) {
@@ -161,7 +164,7 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> MapRegistry::Acquire(
   }
   auto result =
       PreparedMap::Create(*entry->map, ToPrepareOptions(entry->options, radius), PrepareStop());
-  if (result.ok()) WarmForPlanning(**result);
+  if (result.ok()) WarmForPlanning(**result, PrepareStop());
   {
     absl::MutexLock lock(&mu_);
     Slot& slot = entry->slots[key];
@@ -259,7 +262,7 @@ absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool
     ++preparation_failures_;
     return prepared.status();
   }
-  WarmForPlanning(**prepared);
+  WarmForPlanning(**prepared, PrepareStop());
   StoredMap stored;
   stored.id = map.id;
   stored.options = map.options;

@@ -24,6 +24,9 @@ constexpr OutcomeRow kOutcomes[] = {
     {PlanOutcome::kCancelled, v1::OUTCOME_CANCELLED, grpc::StatusCode::CANCELLED},
     {PlanOutcome::kInvalidArgument, v1::OUTCOME_INVALID_ARGUMENT,
      grpc::StatusCode::INVALID_ARGUMENT},
+    // Retrying the same planner cannot help; the map is fine for others.
+    {PlanOutcome::kPlannerUnavailable, v1::OUTCOME_PLANNER_UNAVAILABLE,
+     grpc::StatusCode::FAILED_PRECONDITION},
 };
 
 const OutcomeRow* FindRow(PlanOutcome outcome) {
@@ -159,6 +162,8 @@ absl::string_view ProtoOutcomeName(v1::PlanOutcome outcome) {
       return "CANCELLED";
     case v1::OUTCOME_INVALID_ARGUMENT:
       return "INVALID_ARGUMENT";
+    case v1::OUTCOME_PLANNER_UNAVAILABLE:
+      return "PLANNER_UNAVAILABLE";
     default:
       return "UNSPECIFIED";
   }

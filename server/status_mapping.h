@@ -23,8 +23,9 @@ v1::PlanOutcome ToProtoOutcome(PlanOutcome outcome);
 
 // The request-level status of a single planning call that ended in `outcome`:
 // OK for planning outcomes (OK, START_/GOAL_OUTSIDE_MAP, START_/GOAL_OCCUPIED,
-// NO_PATH: the caller reads the enum), DEADLINE_EXCEEDED, CANCELLED or
-// INVALID_ARGUMENT for the outcomes that are really faults of the call.
+// NO_PATH: the caller reads the enum), DEADLINE_EXCEEDED, CANCELLED,
+// INVALID_ARGUMENT or FAILED_PRECONDITION (PLANNER_UNAVAILABLE) for the
+// outcomes that are really faults of the call.
 grpc::Status OutcomeRpcStatus(PlanOutcome outcome, absl::string_view message);
 
 // True when `outcome` is reported as a gRPC error rather than in the enum.

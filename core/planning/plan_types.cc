@@ -15,6 +15,8 @@ absl::string_view PlanOutcomeName(PlanOutcome outcome) {
     case PlanOutcome::kDeadlineExceeded: return "DEADLINE_EXCEEDED";
     case PlanOutcome::kCancelled: return "CANCELLED";
     case PlanOutcome::kInvalidArgument: return "INVALID_ARGUMENT";
+    case PlanOutcome::kPlannerUnavailable:
+      return "PLANNER_UNAVAILABLE";
   }
   return "UNKNOWN";
 }
@@ -50,6 +52,8 @@ absl::Status OutcomeToStatus(PlanOutcome outcome, absl::string_view message) {
     case PlanOutcome::kNoPath: return absl::FailedPreconditionError(text);
     case PlanOutcome::kDeadlineExceeded: return absl::DeadlineExceededError(text);
     case PlanOutcome::kCancelled: return absl::CancelledError(text);
+    case PlanOutcome::kPlannerUnavailable:
+      return absl::FailedPreconditionError(text);
   }
   return absl::UnknownError(text);
 }

@@ -23,6 +23,10 @@ enum class PlanOutcome {
   kDeadlineExceeded,
   kCancelled,
   kInvalidArgument,
+  // The chosen planner cannot run on this map: the structure it searches
+  // cannot be built for it (the visibility graph over its node or edge
+  // limit). Not an answer about the path; another planner may well run.
+  kPlannerUnavailable,
 };
 
 // "OK", "START_OUTSIDE_MAP", ... (the names used by the CLI and the proto).

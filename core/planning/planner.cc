@@ -24,6 +24,27 @@ PlanOutcome FromStop(StopReason reason) {
 
 std::string PointText(const Vec2& p) { return absl::StrCat("(", p.x(), ", ", p.y(), ")"); }
 
+bool Stopped(const absl::Status& status) {
+  return status.code() == absl::StatusCode::kDeadlineExceeded ||
+         status.code() == absl::StatusCode::kCancelled;
+}
+
+// The outcome for a visibility graph that `PreparedMap::visibility` could
+// not give: the caller's stop, or the planner cannot run on this map.
+PlanOutcome Unavailable(const absl::Status& status, PlanResult* result) {
+  result->message = std::string(status.message());
+  switch (status.code()) {
+    case absl::StatusCode::kCancelled:
+      return PlanOutcome::kCancelled;
+    case absl::StatusCode::kDeadlineExceeded:
+      return PlanOutcome::kDeadlineExceeded;
+    default:
+      result->message =
+          absl::StrCat("the visibility planner cannot run on this map: ", status.message());
+      return PlanOutcome::kPlannerUnavailable;
+  }
+}
+
 // Runs the chosen planner between two free points.
 PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpOptions& dp,
                        const Vec2& goal, const StopCondition& stop, PlanResult* result) {
@@ -32,10 +53,11 @@ PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpO
   Polyline initial;
   PlanOutcome outcome;
   if (req.planner == PlannerKind::kVisibility) {
-    const VisibilityGraph& vis = map.visibility();
-    outcome = vis.ShortestPath(req.start, goal, checker, stop, &initial, &result->counters);
-    result->counters.graph_vertices = vis.num_nodes();
-    result->counters.graph_arcs = vis.num_edges();
+    auto vis = map.visibility(stop);
+    if (!vis.ok()) return Unavailable(vis.status(), result);
+    outcome = (*vis)->ShortestPath(req.start, goal, checker, stop, &initial, &result->counters);
+    result->counters.graph_vertices = (*vis)->num_nodes();
+    result->counters.graph_arcs = (*vis)->num_edges();
   } else {
     outcome =
         map.skeleton().ShortestPath(req.start, goal, checker, stop, &initial, &result->counters);
@@ -47,8 +69,13 @@ PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpO
     // exact visibility graph settles those queries. Grids are rasterised cell
     // for cell, so their skeleton keeps every passage and needs no fallback.
     if (outcome == PlanOutcome::kNoPath && std::holds_alternative<RectWorld>(map.map())) {
-      outcome = map.visibility().ShortestPath(req.start, goal, checker, stop, &initial,
-                                              &result->counters);
+      auto vis = map.visibility(stop);
+      if (!vis.ok() && Stopped(vis.status())) return Unavailable(vis.status(), result);
+      // A graph over its limits: the chosen planner did run, so its NO_PATH
+      // stands, after the empty graph's direct line-of-sight check.
+      const VisibilityGraph empty;
+      const VisibilityGraph& fallback = vis.ok() ? **vis : empty;
+      outcome = fallback.ShortestPath(req.start, goal, checker, stop, &initial, &result->counters);
       result->visibility_fallback = outcome == PlanOutcome::kOk;
     }
   }
@@ -64,10 +91,12 @@ PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpO
     case PlannerKind::kDp:
       outcome = RefineDp(initial, checker, dp, stop, &result->path, &result->counters);
       break;
-    case PlannerKind::kDpPlus:
-      outcome = RefineDpPlus(initial, checker, dp, stop, &result->path, &result->counters,
-                             map.refinement_visibility());
+    case PlannerKind::kDpPlus: {
+      auto vis = map.refinement_visibility(stop);
+      if (!vis.ok()) return Unavailable(vis.status(), result);
+      outcome = RefineDpPlus(initial, checker, dp, stop, &result->path, &result->counters, *vis);
       break;
+    }
   }
   result->refine_us = absl::ToDoubleMicroseconds(absl::Now() - t1);
   return outcome;

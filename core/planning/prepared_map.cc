@@ -40,21 +40,53 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> PreparedMap::Create(
   return std::shared_ptr<const PreparedMap>(std::move(prepared));
 }
 
-const VisibilityGraph& PreparedMap::visibility() const {
-  absl::call_once(visibility_once_, [this] {
-    auto graph = VisibilityGraph::Build(map_, *checker_);
-    if (graph.ok()) {
-      visibility_ = std::make_unique<VisibilityGraph>(std::move(graph).value());
-    } else {
-      // Build only fails on resource limits; an empty graph still answers
-      // line-of-sight queries and reports NO_PATH otherwise.
-      spdlog::warn("visibility graph of '{}' not built: {}", MapName(map_),
-                   graph.status().ToString());
-      visibility_ = std::make_unique<VisibilityGraph>();
+absl::StatusOr<const VisibilityGraph*> PreparedMap::visibility(const StopCondition& stop) const {
+  if (visibility_ready_.load(std::memory_order_acquire)) return visibility_.get();
+  visibility_mu_.Lock();
+  while (visibility_building_) {
+    // Another caller is building: wait for it in short slices, so that this
+    // caller's own cancel callback (not a Mutex condition) is polled too.
+    const auto done = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(visibility_mu_) {
+      return !visibility_building_;
+    };
+    if (visibility_mu_.AwaitWithTimeout(absl::Condition(&done), absl::Milliseconds(5))) break;
+    if (StopReason why = stop.Check(); why != StopReason::kNone) {
+      visibility_mu_.Unlock();
+      return why == StopReason::kCancelled
+                 ? absl::CancelledError("cancelled while waiting for the visibility graph")
+                 : absl::DeadlineExceededError(
+                       "deadline exceeded while waiting for the visibility graph");
     }
+  }
+  if (visibility_ != nullptr || !visibility_failure_.ok()) {
+    absl::Status failure = visibility_failure_;
+    visibility_mu_.Unlock();
+    if (!failure.ok()) return failure;
+    return visibility_.get();
+  }
+  visibility_building_ = true;
+  visibility_mu_.Unlock();
+  // Built outside the lock: waiters poll their own stop meanwhile.
+  auto graph = VisibilityGraph::Build(map_, *checker_, stop);
+  absl::MutexLock lock(&visibility_mu_);
+  visibility_building_ = false;
+  if (graph.ok()) {
+    visibility_ = std::make_unique<VisibilityGraph>(std::move(graph).value());
     visibility_ready_.store(true, std::memory_order_release);
-  });
-  return *visibility_;
+    return visibility_.get();
+  }
+  const absl::StatusCode code = graph.status().code();
+  // A stopped build says nothing about the map: the next caller tries again.
+  if (code != absl::StatusCode::kDeadlineExceeded && code != absl::StatusCode::kCancelled) {
+    visibility_failure_ = graph.status();
+    spdlog::warn("visibility graph of '{}' cannot be built: {}", MapName(map_),
+                 graph.status().ToString());
+  }
+  return graph.status();
+}
+
+const VisibilityGraph* PreparedMap::visibility_if_built() const {
+  return visibility_ready_.load(std::memory_order_acquire) ? visibility_.get() : nullptr;
 }
 
 namespace {
@@ -78,9 +110,17 @@ size_t ConvexCorners(const Map& map) {
 
 }  // namespace
 
-const VisibilityGraph* PreparedMap::refinement_visibility() const {
+absl::StatusOr<const VisibilityGraph*> PreparedMap::refinement_visibility(
+    const StopCondition& stop) const {
   absl::call_once(corners_once_, [this] { convex_corners_ = ConvexCorners(map_); });
-  return convex_corners_ <= kRefinementCorners ? &visibility() : nullptr;
+  if (convex_corners_ > kRefinementCorners) return nullptr;
+  auto graph = visibility(stop);
+  if (graph.ok()) return graph;
+  const absl::StatusCode code = graph.status().code();
+  if (code == absl::StatusCode::kDeadlineExceeded || code == absl::StatusCode::kCancelled) {
+    return graph.status();
+  }
+  return nullptr;  // Over the graph's limits: dp_plus searches per query.
 }
 
 bool PreparedMap::visibility_built() const {

@@ -1,8 +1,9 @@
 // A map made ready for planning: the inflated map, its collision index, the
 // skeleton graph and, built on first use, the visibility graph.
 //
-// Immutable after Create() (the lazy visibility graph is built once under
-// absl::call_once); share it across threads by std::shared_ptr<const>.
+// Immutable after Create() except for the lazy visibility graph, which is
+// built under a mutex by one caller at a time; share it across threads by
+// std::shared_ptr<const>. Every accessor is thread-safe.
 #ifndef DPNAV_CORE_PLANNING_PREPARED_MAP_H_
 #define DPNAV_CORE_PLANNING_PREPARED_MAP_H_
 
@@ -10,7 +11,10 @@
 #include <memory>
 
 #include "absl/base/call_once.h"
+#include "absl/base/thread_annotations.h"
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "core/planning/collision.h"
 #include "core/planning/map.h"
 #include "core/planning/raster.h"
@@ -46,15 +50,30 @@ class PreparedMap {
   const CollisionChecker& checker() const { return *checker_; }
   const SkeletonGraph& skeleton() const { return skeleton_; }
   const PrepareStats& stats() const { return stats_; }
-  // Built on first call (thread-safe); later calls return the same graph.
-  const VisibilityGraph& visibility() const;
+  // The visibility graph, built on the first call that needs it; later calls
+  // return the same graph. The build is bound to the caller's `stop`: when it
+  // fires (DEADLINE_EXCEEDED / CANCELLED) nothing is kept, and the next caller
+  // builds again; a caller that finds another one building waits for it, or
+  // for its own `stop`. A graph that cannot be built for this map (over
+  // VisibilityGraph's node or edge limit: RESOURCE_EXHAUSTED) fails every
+  // later call with the same status at once.
+  //
+  // Built lazily rather than in Create(): a map over the limit, or one whose
+  // graph takes seconds, would make every preparation pay for a planner few
+  // queries choose; the server builds the small maps' graph with the
+  // preparation (refinement_visibility, server/map_registry.cc).
+  absl::StatusOr<const VisibilityGraph*> visibility(const StopCondition& stop = {}) const;
   bool visibility_built() const;
-  // The visibility graph for dp_plus's corner search: visibility(), built on
-  // first call, when the map has at most kRefinementCorners convex corners
-  // (counted once, before any build); nullptr for larger maps, whose graph
-  // takes seconds to build (dp_plus then searches the corners per query).
+  // The graph once built, else nullptr; never builds.
+  const VisibilityGraph* visibility_if_built() const;
+  // The visibility graph for dp_plus's corner search: visibility(stop), when
+  // the map has at most kRefinementCorners convex corners (counted once,
+  // before any build); nullptr for larger maps, whose graph takes seconds to
+  // build, and for a graph over its limits (dp_plus then searches the corners
+  // per query). Fails only when `stop` fires during the build.
   static constexpr size_t kRefinementCorners = 8000;
-  const VisibilityGraph* refinement_visibility() const;
+  absl::StatusOr<const VisibilityGraph*> refinement_visibility(
+      const StopCondition& stop = {}) const;
 
  private:
   PreparedMap() = default;
@@ -64,8 +83,11 @@ class PreparedMap {
   std::unique_ptr<CollisionChecker> checker_;
   SkeletonGraph skeleton_;
   PrepareStats stats_;
-  mutable absl::once_flag visibility_once_;
+  mutable absl::Mutex visibility_mu_;
+  mutable bool visibility_building_ ABSL_GUARDED_BY(visibility_mu_) = false;
+  // Set once under visibility_mu_ (with visibility_ready_), then read-only.
   mutable std::unique_ptr<VisibilityGraph> visibility_;
+  mutable absl::Status visibility_failure_ ABSL_GUARDED_BY(visibility_mu_);
   mutable std::atomic<bool> visibility_ready_{false};
   mutable absl::once_flag corners_once_;
   mutable size_t convex_corners_ = 0;

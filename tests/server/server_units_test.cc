@@ -259,8 +259,8 @@ TEST(MapRegistry, PreparesTheRefinementGraphWithTheMap) {
   // Checked before anything here asks for the graph (that would build it).
   ASSERT_TRUE((*prepared)->visibility_built());
   EXPECT_GE(registry.Stats().cache_bytes,
-            (*prepared)->stats().bytes_held + (*prepared)->visibility().BytesHeld());
-  EXPECT_NE((*prepared)->refinement_visibility(), nullptr);
+            (*prepared)->stats().bytes_held + (*prepared)->visibility_if_built()->BytesHeld());
+  EXPECT_NE((*prepared)->refinement_visibility().value_or(nullptr), nullptr);
 }
 
 TEST(MapStore, WritesReadsListsAndRemoves) {

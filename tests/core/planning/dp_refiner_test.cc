@@ -436,7 +436,7 @@ TEST(RefineDpPlusTest, LargeMapsPlanWithoutTheGraph) {
     for (int i = 1; i < big.width; i += 3) big.blocked[static_cast<size_t>(j) * big.width + i] = 1;
   auto prepared = PreparedMap::Create(big, PrepareOptions{});
   ASSERT_TRUE(prepared.ok()) << prepared.status();
-  EXPECT_EQ((*prepared)->refinement_visibility(), nullptr);
+  EXPECT_EQ((*prepared)->refinement_visibility().value_or(nullptr), nullptr);
   EXPECT_FALSE((*prepared)->visibility_built());
   PlanRequest req;
   req.start = Vec2(0.5, 0.5);
@@ -450,7 +450,7 @@ TEST(RefineDpPlusTest, LargeMapsPlanWithoutTheGraph) {
   RectWorld small{"w", 10, 10, {Box{Vec2(4, 2), Vec2(6, 8)}}};
   auto prepared_small = PreparedMap::Create(small, PrepareOptions{});
   ASSERT_TRUE(prepared_small.ok());
-  EXPECT_NE((*prepared_small)->refinement_visibility(), nullptr);
+  EXPECT_NE((*prepared_small)->refinement_visibility().value_or(nullptr), nullptr);
 }
 
 TEST(HullChainTest, WrapsTheBSide) {
