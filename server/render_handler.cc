@@ -34,20 +34,6 @@ std::vector<PlannerKind> DrawnPlanners(const v1::RenderPathRequest& r) {
   return out;
 }
 
-v1::Planner ToProtoPlanner(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::kDpPlus:
-      return v1::PLANNER_DP_PLUS;
-    case PlannerKind::kDp:
-      return v1::PLANNER_DP;
-    case PlannerKind::kSkeleton:
-      return v1::PLANNER_SKELETON;
-    case PlannerKind::kVisibility:
-      return v1::PLANNER_VISIBILITY;
-  }
-  return v1::PLANNER_UNSPECIFIED;
-}
-
 }  // namespace
 
 absl::Status CheckRenderPath(const v1::RenderPathRequest& r) {

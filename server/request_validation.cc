@@ -5,8 +5,10 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "core/planning/planner_registry.h"
 #include "core/planning/status_macros.h"
 #include "server/map_codec.h"
+#include "server/status_mapping.h"
 
 namespace dpnav::server {
 namespace {
@@ -33,21 +35,18 @@ absl::Status CheckPoint(const v1::Point& p, absl::string_view what) {
 }
 
 absl::StatusOr<PlannerKind> ToPlannerKind(v1::Planner planner) {
-  switch (planner) {
-    case v1::PLANNER_UNSPECIFIED:
-    case v1::PLANNER_DP_PLUS:
-      return PlannerKind::kDpPlus;
-    case v1::PLANNER_DP:
-      return PlannerKind::kDp;
-    case v1::PLANNER_SKELETON:
-      return PlannerKind::kSkeleton;
-    case v1::PLANNER_VISIBILITY:
-      return PlannerKind::kVisibility;
-    default:
-      return absl::InvalidArgumentError(absl::StrCat(
-          "unknown planner ", static_cast<int>(planner),
-          " (expected PLANNER_DP_PLUS, PLANNER_DP, PLANNER_SKELETON or PLANNER_VISIBILITY)"));
+  if (std::optional<PlannerKind> kind = FromProtoPlanner(planner)) return *kind;
+  std::string expected;
+  const absl::Span<const PlannerInfo> all = AllPlanners();
+  for (size_t k = 0; k < all.size(); ++k) {
+    absl::StrAppend(&expected,
+                    k == 0                ? ""
+                    : k + 1 == all.size() ? " or "
+                                          : ", ",
+                    v1::Planner_Name(ToProtoPlanner(all[k].kind)));
   }
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown planner ", static_cast<int>(planner), " (expected ", expected, ")"));
 }
 
 absl::Status CheckPlanOptions(const v1::PlanOptions& o) {

@@ -1,5 +1,6 @@
 #include "server/status_mapping.h"
 
+#include <optional>
 #include <string>
 
 namespace dpnav::server {
@@ -35,6 +36,18 @@ const OutcomeRow* FindRow(PlanOutcome outcome) {
   }
   return nullptr;
 }
+
+// Planner kinds on the wire; one row per core planner (planner_registry.h).
+struct PlannerRow {
+  PlannerKind core;
+  v1::Planner proto;
+};
+constexpr PlannerRow kPlanners[] = {
+    {PlannerKind::kDpPlus, v1::PLANNER_DP_PLUS},
+    {PlannerKind::kDp, v1::PLANNER_DP},
+    {PlannerKind::kSkeleton, v1::PLANNER_SKELETON},
+    {PlannerKind::kVisibility, v1::PLANNER_VISIBILITY},
+};
 
 grpc::StatusCode FromAbslCode(absl::StatusCode code) {
   switch (code) {
@@ -99,6 +112,21 @@ grpc::Status OutcomeRpcStatus(PlanOutcome outcome, absl::string_view message) {
   if (row == nullptr) return grpc::Status(grpc::StatusCode::INTERNAL, "unknown planning outcome");
   if (row->rpc == grpc::StatusCode::OK) return grpc::Status::OK;
   return grpc::Status(row->rpc, std::string(message));
+}
+
+v1::Planner ToProtoPlanner(PlannerKind kind) {
+  for (const PlannerRow& row : kPlanners) {
+    if (row.core == kind) return row.proto;
+  }
+  return v1::PLANNER_UNSPECIFIED;
+}
+
+std::optional<PlannerKind> FromProtoPlanner(v1::Planner planner) {
+  if (planner == v1::PLANNER_UNSPECIFIED) return PlanRequest().planner;
+  for (const PlannerRow& row : kPlanners) {
+    if (row.proto == planner) return row.core;
+  }
+  return std::nullopt;
 }
 
 absl::string_view GrpcCodeName(grpc::StatusCode code) {

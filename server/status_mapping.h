@@ -1,11 +1,14 @@
 // The one table that turns dpnav's outcomes and absl::Status values into what
 // goes on the wire: gRPC status codes for request-level faults and the
-// dpnav.v1.PlanOutcome enum for planning outcomes. Every RPC handler answers
+// dpnav.v1.PlanOutcome enum for planning outcomes; beside it the table of
+// planner kinds and their dpnav.v1.Planner values. Every RPC handler answers
 // through these functions, so the README's status table is this file.
 //
 // Pure functions of their arguments: thread-safe.
 #ifndef DPNAV_SERVER_STATUS_MAPPING_H_
 #define DPNAV_SERVER_STATUS_MAPPING_H_
+
+#include <optional>
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
@@ -30,6 +33,11 @@ grpc::Status OutcomeRpcStatus(PlanOutcome outcome, absl::string_view message);
 
 // True when `outcome` is reported as a gRPC error rather than in the enum.
 bool OutcomeIsRpcError(PlanOutcome outcome);
+
+// The planner kinds on the wire: PLANNER_UNSPECIFIED is the default planner
+// (dp_plus); nullopt for a number no planner has.
+v1::Planner ToProtoPlanner(PlannerKind kind);
+std::optional<PlannerKind> FromProtoPlanner(v1::Planner planner);
 
 // "OK", "INVALID_ARGUMENT", ... (the canonical code names, for logs and
 // metric labels).

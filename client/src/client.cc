@@ -16,12 +16,15 @@
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/strip.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
 #include "dpnav/v1/dpnav.grpc.pb.h"
+#include "google/protobuf/descriptor.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace dpnav {
@@ -121,13 +124,31 @@ absl::StatusOr<TlsOptions> TlsOptions::FromFiles(const std::string& root_ca_path
   return tls;
 }
 
+// The client's one planner table: dpnav.v1.Planner's values themselves,
+// PLANNER_DP_PLUS <-> "dp_plus" (the client library does not link core).
+std::string PlannerName(v1::Planner planner) {
+  const google::protobuf::EnumValueDescriptor* value =
+      v1::Planner_descriptor()->FindValueByNumber(planner);
+  if (value == nullptr || planner == v1::PLANNER_UNSPECIFIED) return "";
+  return absl::AsciiStrToLower(absl::StripPrefix(value->name(), "PLANNER_"));
+}
+
 absl::StatusOr<v1::Planner> PlannerFromName(const std::string& name) {
-  if (name == "dp_plus") return v1::PLANNER_DP_PLUS;
-  if (name == "dp") return v1::PLANNER_DP;
-  if (name == "skeleton") return v1::PLANNER_SKELETON;
-  if (name == "visibility") return v1::PLANNER_VISIBILITY;
+  const google::protobuf::EnumDescriptor* planners = v1::Planner_descriptor();
+  std::vector<std::string> names;
+  for (int k = 0; k < planners->value_count(); ++k) {
+    const auto planner = static_cast<v1::Planner>(planners->value(k)->number());
+    if (planner == v1::PLANNER_UNSPECIFIED) continue;
+    if (PlannerName(planner) == name) return planner;
+    names.push_back(PlannerName(planner));
+  }
+  std::string expected = names.empty() ? "" : names.back();
+  if (names.size() > 1) {
+    names.pop_back();
+    expected = absl::StrCat(absl::StrJoin(names, ", "), " or ", expected);
+  }
   return absl::InvalidArgumentError(
-      absl::StrCat("unknown planner '", name, "' (expected dp_plus, dp, skeleton or visibility)"));
+      absl::StrCat("unknown planner '", name, "' (expected ", expected, ")"));
 }
 
 std::string OutcomeName(v1::PlanOutcome outcome) {

@@ -1,6 +1,9 @@
 #include "core/planning/plan_types.h"
 
+#include <string>
+
 #include "absl/strings/str_cat.h"
+#include "core/planning/planner_registry.h"
 
 namespace dpnav {
 
@@ -21,23 +24,17 @@ absl::string_view PlanOutcomeName(PlanOutcome outcome) {
   return "UNKNOWN";
 }
 
-absl::string_view PlannerKindName(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::kDpPlus: return "dp_plus";
-    case PlannerKind::kDp: return "dp";
-    case PlannerKind::kSkeleton: return "skeleton";
-    case PlannerKind::kVisibility: return "visibility";
-  }
-  return "unknown";
-}
+absl::string_view PlannerKindName(PlannerKind kind) { return GetPlannerInfo(kind).name; }
 
 absl::StatusOr<PlannerKind> ParsePlannerKind(absl::string_view name) {
-  for (PlannerKind k : {PlannerKind::kDpPlus, PlannerKind::kDp, PlannerKind::kSkeleton,
-                        PlannerKind::kVisibility}) {
-    if (name == PlannerKindName(k)) return k;
+  if (const PlannerInfo* p = FindPlannerByName(name)) return p->kind;
+  std::string expected;
+  const absl::Span<const PlannerInfo> all = AllPlanners();
+  for (size_t k = 0; k < all.size(); ++k) {
+    absl::StrAppend(&expected, k == 0 ? "" : k + 1 == all.size() ? " or " : ", ", all[k].name);
   }
-  return absl::InvalidArgumentError(absl::StrCat(
-      "unknown planner '", name, "' (expected dp_plus, dp, skeleton or visibility)"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown planner '", name, "' (expected ", expected, ")"));
 }
 
 absl::Status OutcomeToStatus(PlanOutcome outcome, absl::string_view message) {

@@ -34,7 +34,8 @@ absl::string_view PlanOutcomeName(PlanOutcome outcome);
 
 enum class PlannerKind { kDpPlus, kDp, kSkeleton, kVisibility };
 
-// "dp_plus", "dp", "skeleton", "visibility".
+// "dp_plus", "dp", "skeleton", "visibility" (core/planning/planner_registry.h
+// holds the table these read).
 absl::string_view PlannerKindName(PlannerKind kind);
 absl::StatusOr<PlannerKind> ParsePlannerKind(absl::string_view name);
 

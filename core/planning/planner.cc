@@ -5,7 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
-#include "core/planning/dp_refiner.h"
+#include "core/planning/planner_registry.h"
 
 namespace dpnav {
 namespace {
@@ -24,79 +24,22 @@ PlanOutcome FromStop(StopReason reason) {
 
 std::string PointText(const Vec2& p) { return absl::StrCat("(", p.x(), ", ", p.y(), ")"); }
 
-bool Stopped(const absl::Status& status) {
-  return status.code() == absl::StatusCode::kDeadlineExceeded ||
-         status.code() == absl::StatusCode::kCancelled;
-}
-
-// The outcome for a visibility graph that `PreparedMap::visibility` could
-// not give: the caller's stop, or the planner cannot run on this map.
-PlanOutcome Unavailable(const absl::Status& status, PlanResult* result) {
-  result->message = std::string(status.message());
-  switch (status.code()) {
-    case absl::StatusCode::kCancelled:
-      return PlanOutcome::kCancelled;
-    case absl::StatusCode::kDeadlineExceeded:
-      return PlanOutcome::kDeadlineExceeded;
-    default:
-      result->message =
-          absl::StrCat("the visibility planner cannot run on this map: ", status.message());
-      return PlanOutcome::kPlannerUnavailable;
-  }
-}
-
-// Runs the chosen planner between two free points.
+// Runs the chosen planner between two free points: its search, then its
+// refinement (core/planning/planner_registry.cc).
 PlanOutcome RunPlanner(const PreparedMap& map, const PlanRequest& req, const DpOptions& dp,
                        const Vec2& goal, const StopCondition& stop, PlanResult* result) {
-  const CollisionChecker& checker = map.checker();
+  const PlannerInfo& planner = GetPlannerInfo(req.planner);
   const absl::Time t0 = absl::Now();
   Polyline initial;
-  PlanOutcome outcome;
-  if (req.planner == PlannerKind::kVisibility) {
-    auto vis = map.visibility(stop);
-    if (!vis.ok()) return Unavailable(vis.status(), result);
-    outcome = (*vis)->ShortestPath(req.start, goal, checker, stop, &initial, &result->counters);
-    result->counters.graph_vertices = (*vis)->num_nodes();
-    result->counters.graph_arcs = (*vis)->num_edges();
-  } else {
-    outcome =
-        map.skeleton().ShortestPath(req.start, goal, checker, stop, &initial, &result->counters);
-    result->counters.graph_vertices = map.skeleton().num_vertices();
-    result->counters.graph_arcs = map.skeleton().num_arcs();
-    // The conservative raster closes passages narrower than a raster cell
-    // (zero-width cracks between touching boxes, seams along the border), so
-    // on rectangle worlds the skeleton can miss paths the exact map has. The
-    // exact visibility graph settles those queries. Grids are rasterised cell
-    // for cell, so their skeleton keeps every passage and needs no fallback.
-    if (outcome == PlanOutcome::kNoPath && std::holds_alternative<RectWorld>(map.map())) {
-      auto vis = map.visibility(stop);
-      if (!vis.ok() && Stopped(vis.status())) return Unavailable(vis.status(), result);
-      // A graph over its limits: the chosen planner did run, so its NO_PATH
-      // stands, after the empty graph's direct line-of-sight check.
-      const VisibilityGraph empty;
-      const VisibilityGraph& fallback = vis.ok() ? **vis : empty;
-      outcome = fallback.ShortestPath(req.start, goal, checker, stop, &initial, &result->counters);
-      result->visibility_fallback = outcome == PlanOutcome::kOk;
-    }
-  }
+  PlanOutcome outcome = planner.search(map, req.start, goal, stop, &initial, result);
   const absl::Time t1 = absl::Now();
   result->search_us = absl::ToDoubleMicroseconds(t1 - t0);
   if (outcome != PlanOutcome::kOk) return outcome;
   result->initial_length = PathLength(initial);
-  switch (req.planner) {
-    case PlannerKind::kSkeleton:
-    case PlannerKind::kVisibility:
-      result->path = std::move(initial);
-      break;
-    case PlannerKind::kDp:
-      outcome = RefineDp(initial, checker, dp, stop, &result->path, &result->counters);
-      break;
-    case PlannerKind::kDpPlus: {
-      auto vis = map.refinement_visibility(stop);
-      if (!vis.ok()) return Unavailable(vis.status(), result);
-      outcome = RefineDpPlus(initial, checker, dp, stop, &result->path, &result->counters, *vis);
-      break;
-    }
+  if (planner.refine == nullptr) {
+    result->path = std::move(initial);
+  } else {
+    outcome = planner.refine(map, initial, dp, stop, result);
   }
   result->refine_us = absl::ToDoubleMicroseconds(absl::Now() - t1);
   return outcome;
@@ -145,7 +88,11 @@ absl::StatusOr<DpOptions> ResolveDpOptions(const PreparedMap& map, PlannerKind p
   }
   const Box bounds = MapBounds(map.map());
   const double longer = std::max(bounds.Width(), bounds.Height());
-  if (o.window == 0) o.window = 3;
+  // Requests for planners without DP options are checked the same way, with
+  // the default planner's defaults.
+  const PlannerInfo& info =
+      GetPlannerInfo(GetPlannerInfo(planner).uses_dp_options ? planner : PlanRequest().planner);
+  if (o.window == 0) o.window = info.default_window;
   if (o.cell_size == 0) {
     // The paper's 100 mm on a 13 m plane; grids: one cell.
     if (std::holds_alternative<RectWorld>(map.map())) {
@@ -158,7 +105,7 @@ absl::StatusOr<DpOptions> ResolveDpOptions(const PreparedMap& map, PlannerKind p
     return absl::InvalidArgumentError(
         absl::StrCat("cell size ", o.cell_size, " is larger than the map"));
   }
-  if (o.max_iterations == 0) o.max_iterations = planner == PlannerKind::kDp ? 1000 : 200;
+  if (o.max_iterations == 0) o.max_iterations = info.default_max_iterations;
   if (o.tolerance == 0) o.tolerance = longer * 1e-9;
   return o;
 }
@@ -172,7 +119,7 @@ PlanResult Plan(const PreparedMap& map, const PlanRequest& req, const StopCondit
     return Fail(PlanOutcome::kInvalidArgument, "goal tolerance must be finite and >= 0");
   }
   DpOptions dp;
-  if (req.planner == PlannerKind::kDp || req.planner == PlannerKind::kDpPlus) {
+  if (GetPlannerInfo(req.planner).uses_dp_options) {
     auto resolved = ResolveDpOptions(map, req.planner, req.dp);
     if (!resolved.ok()) {
       return Fail(PlanOutcome::kInvalidArgument, std::string(resolved.status().message()));

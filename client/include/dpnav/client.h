@@ -225,7 +225,12 @@ absl::StatusOr<v1::Map> ReadEncodedMapFile(const std::string& path);
 
 // "dp_plus", "dp", "skeleton", "visibility" (the names `dpnav plan-batch`
 // takes) to the API's enum; INVALID_ARGUMENT otherwise.
+// Derived from dpnav.v1.Planner's value names, so a planner added to the
+// proto needs no edit here.
 absl::StatusOr<v1::Planner> PlannerFromName(const std::string& name);
+// The inverse: "dp_plus" for PLANNER_DP_PLUS; "" for PLANNER_UNSPECIFIED or
+// an unknown number.
+std::string PlannerName(v1::Planner planner);
 // "OK", "NO_PATH", ... (the names `dpnav plan-batch` prints).
 std::string OutcomeName(v1::PlanOutcome outcome);
 
