@@ -47,9 +47,14 @@ bool ConeMeetsRect(double x0, double y0, double x1, double y1, double sx, double
 }  // namespace
 
 bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& checker,
-                    const ObstacleView* view, const Vec2& s, const Vec2& g, double bound,
-                    uint64_t max_checks, uint64_t max_relaxations, double weight, double max_edge,
-                    const StopCondition& stop, Polyline* out, CorridorStats* stats) {
+                    const ObstacleView* view, const Vec2& s, const Vec2& g,
+                    const CorridorLimits& limits, const StopCondition& stop, Polyline* out,
+                    CorridorStats* stats) {
+  const double bound = limits.bound;
+  const uint64_t max_checks = limits.max_checks;
+  const uint64_t max_relaxations = limits.max_relaxations;
+  const double weight = limits.weight;
+  const double max_edge = limits.max_edge;
   // Nodes are s, g and the corners. The queue holds edges (v -> w) not yet
   // tested, cheapest f = g(v) + |vw| + h(w) first; an edge is tested only
   // when it is popped and w is still open, so blocked edges that never

@@ -30,23 +30,32 @@ struct CorridorStats {
   StopReason stopped = StopReason::kNone;  // Set when `stop` ended the search.
 };
 
-// True when a free path from s to g through `corners` shorter than `bound`
-// exists and was found within `max_checks` segment tests; it is written to
+// What bounds one corner search.
+struct CorridorLimits {
+  double bound = 0;              // Only paths strictly shorter than this.
+  uint64_t max_checks = 0;       // Segment tests before giving up.
+  uint64_t max_relaxations = 0;  // Edge relaxations before giving up.
+  // >= 1: the queue is ordered by g + weight * h. 1 is A* (the shortest path
+  // over the corners); larger weights expand far fewer nodes and return a
+  // path at most `weight` times longer than that shortest one.
+  double weight = 1;
+  // Edges longer than this are not considered (except into g); infinity
+  // for the exact search.
+  double max_edge = 0;
+};
+
+// True when a free path from s to g through `corners` shorter than
+// `limits.bound` exists and was found within the limits; it is written to
 // *out (s and g included). Each segment of it was tested by `checker`.
 // `view`, when given, rejects some blocked segments before the checker is
-// asked (ObstacleView::SurelyBlocked). `weight` >= 1 orders the queue by
-// g + weight * h: 1 is A* (the shortest path over the corners); larger
-// weights expand far fewer nodes and return a path at most `weight` times
-// longer than that shortest one.
-// The search gives up (false) after `max_checks` segment tests or
-// `max_relaxations` edge relaxations. Edges longer than `max_edge` are not
-// considered (except into g); infinity for the exact search. `stop` is
-// polled every few hundred queue pops (CorridorStats::stopped says why it
-// ended early).
+// asked (ObstacleView::SurelyBlocked). The search gives up (false) at
+// `limits.max_checks` segment tests or `limits.max_relaxations` edge
+// relaxations. `stop` is polled every few hundred queue pops
+// (CorridorStats::stopped says why it ended early).
 bool CorridorSearch(const std::vector<Corner>& corners, const CollisionChecker& checker,
-                    const ObstacleView* view, const Vec2& s, const Vec2& g, double bound,
-                    uint64_t max_checks, uint64_t max_relaxations, double weight, double max_edge,
-                    const StopCondition& stop, Polyline* out, CorridorStats* stats);
+                    const ObstacleView* view, const Vec2& s, const Vec2& g,
+                    const CorridorLimits& limits, const StopCondition& stop, Polyline* out,
+                    CorridorStats* stats);
 
 }  // namespace dpnav::planning_internal
 

@@ -203,9 +203,9 @@ class Refiner {
   bool Search(uint64_t max_checks, uint64_t max_relaxations, double weight, double max_edge,
               const StopCondition& stop, Polyline* best, double* length) {
     CorridorStats cs;
-    const bool found =
-        CorridorSearch(corners_, checker_, &view_, best->front(), best->back(), *length, max_checks,
-                       max_relaxations, weight, max_edge, stop, &candidate_, &cs);
+    const CorridorLimits limits{*length, max_checks, max_relaxations, weight, max_edge};
+    const bool found = CorridorSearch(corners_, checker_, &view_, best->front(), best->back(),
+                                      limits, stop, &candidate_, &cs);
     checks_ += cs.collision_checks;
     if (cs.stopped != StopReason::kNone) stopped_ = cs.stopped;
     if (!found) return false;
