@@ -1,5 +1,6 @@
 #include "server/status_mapping.h"
 
+#include <optional>
 #include <string>
 
 namespace dpnav::server {
@@ -24,6 +25,9 @@ constexpr OutcomeRow kOutcomes[] = {
     {PlanOutcome::kCancelled, v1::OUTCOME_CANCELLED, grpc::StatusCode::CANCELLED},
     {PlanOutcome::kInvalidArgument, v1::OUTCOME_INVALID_ARGUMENT,
      grpc::StatusCode::INVALID_ARGUMENT},
+    // Retrying the same planner cannot help; the map is fine for others.
+    {PlanOutcome::kPlannerUnavailable, v1::OUTCOME_PLANNER_UNAVAILABLE,
+     grpc::StatusCode::FAILED_PRECONDITION},
 };
 
 const OutcomeRow* FindRow(PlanOutcome outcome) {
@@ -32,6 +36,18 @@ const OutcomeRow* FindRow(PlanOutcome outcome) {
   }
   return nullptr;
 }
+
+// Planner kinds on the wire; one row per core planner (planner_registry.h).
+struct PlannerRow {
+  PlannerKind core;
+  v1::Planner proto;
+};
+constexpr PlannerRow kPlanners[] = {
+    {PlannerKind::kDpPlus, v1::PLANNER_DP_PLUS},
+    {PlannerKind::kDp, v1::PLANNER_DP},
+    {PlannerKind::kSkeleton, v1::PLANNER_SKELETON},
+    {PlannerKind::kVisibility, v1::PLANNER_VISIBILITY},
+};
 
 grpc::StatusCode FromAbslCode(absl::StatusCode code) {
   switch (code) {
@@ -98,6 +114,21 @@ grpc::Status OutcomeRpcStatus(PlanOutcome outcome, absl::string_view message) {
   return grpc::Status(row->rpc, std::string(message));
 }
 
+v1::Planner ToProtoPlanner(PlannerKind kind) {
+  for (const PlannerRow& row : kPlanners) {
+    if (row.core == kind) return row.proto;
+  }
+  return v1::PLANNER_UNSPECIFIED;
+}
+
+std::optional<PlannerKind> FromProtoPlanner(v1::Planner planner) {
+  if (planner == v1::PLANNER_UNSPECIFIED) return PlanRequest().planner;
+  for (const PlannerRow& row : kPlanners) {
+    if (row.proto == planner) return row.core;
+  }
+  return std::nullopt;
+}
+
 absl::string_view GrpcCodeName(grpc::StatusCode code) {
   switch (code) {
     case grpc::StatusCode::OK:
@@ -159,6 +190,8 @@ absl::string_view ProtoOutcomeName(v1::PlanOutcome outcome) {
       return "CANCELLED";
     case v1::OUTCOME_INVALID_ARGUMENT:
       return "INVALID_ARGUMENT";
+    case v1::OUTCOME_PLANNER_UNAVAILABLE:
+      return "PLANNER_UNAVAILABLE";
     default:
       return "UNSPECIFIED";
   }

@@ -25,12 +25,12 @@ TEST(MapRegistry, PreparesTheRefinementGraphWithTheMap) {
   ASSERT_TRUE((*prepared)->visibility_built());
   // bytes_held counts the corner graph once it is built, as its own part too.
   const PrepareStats stats = (*prepared)->stats();
-  EXPECT_EQ(stats.corner_graph_bytes, (*prepared)->visibility().BytesHeld());
+  EXPECT_EQ(stats.corner_graph_bytes, (*prepared)->visibility_if_built()->BytesHeld());
   EXPECT_GT(stats.bytes_held, stats.corner_graph_bytes);
   EXPECT_GT(stats.corner_graph_ms, 0);
   EXPECT_GE(registry.Stats().cache_bytes, stats.bytes_held);
   EXPECT_GT(registry.Stats().corner_graph_seconds, 0);
-  EXPECT_NE((*prepared)->refinement_visibility(), nullptr);
+  EXPECT_NE((*prepared)->refinement_visibility().value_or(nullptr), nullptr);
 }
 }  // namespace
 }  // namespace dpnav::server
