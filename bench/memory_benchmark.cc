@@ -32,8 +32,8 @@
 #include <string>
 #include <vector>
 
-#include "core/planning/map.h"
 #include "core/io/map_io.h"
+#include "core/planning/map.h"
 #include "core/planning/prepared_map.h"
 
 namespace dpnav {

@@ -32,9 +32,9 @@
 
 #include "benchmark/benchmark.h"
 #include "core/io/map_io.h"
+#include "core/io/scenario.h"
 #include "core/planning/planner.h"
 #include "core/planning/prepared_map.h"
-#include "core/io/scenario.h"
 
 namespace dpnav {
 namespace {

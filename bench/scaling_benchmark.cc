@@ -49,11 +49,11 @@
 #include <string>
 #include <vector>
 
-#include "core/planning/map.h"
 #include "core/io/map_io.h"
+#include "core/io/scenario.h"
+#include "core/planning/map.h"
 #include "core/planning/planner.h"
 #include "core/planning/prepared_map.h"
-#include "core/io/scenario.h"
 
 namespace dpnav {
 namespace {

@@ -25,11 +25,11 @@
 #include <string>
 #include <vector>
 
+#include "core/io/map_io.h"
+#include "core/io/scenario.h"
 #include "core/planning/collision.h"
 #include "core/planning/map.h"
-#include "core/io/map_io.h"
 #include "core/planning/raster.h"
-#include "core/io/scenario.h"
 #include "core/planning/skeleton_graph.h"
 #include "core/planning/thinning.h"
 

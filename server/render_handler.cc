@@ -9,10 +9,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "core/planning/status_macros.h"
+#include "core/render/render.h"
 #include "core/render/render_plan.h"
 #include "core/render/render_png.h"
-#include "core/render/render.h"
-#include "core/planning/status_macros.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
 #include "server/untrusted_text.h"
@@ -107,8 +107,7 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
                                      ? static_cast<int>(kRenderDefaultIterationsDrawn)
                                      : static_cast<int>(request.iterations_drawn());
   picture.units = request.units();
-  absl::StatusOr<PicturePaths> planned =
-      PlanPicturePaths(prepared, picture, stop);
+  absl::StatusOr<PicturePaths> planned = PlanPicturePaths(prepared, picture, stop);
   if (!planned.ok()) return ToGrpcStatus(planned.status());
 
   // One entry per planner: the skeleton first, then the drawn planners.

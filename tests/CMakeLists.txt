@@ -110,3 +110,11 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME source_include_walls
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_includes.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(source_include_walls PROPERTIES TIMEOUT 60 LABELS source)
+# Every C++ file as clang-format-14 makes it (scripts/check-format.sh).
+find_program(DPNAV_CLANG_FORMAT clang-format-14)
+if(DPNAV_CLANG_FORMAT)
+  add_test(NAME source_format
+    COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
+  set_tests_properties(source_format PROPERTIES TIMEOUT 120 LABELS source
+                       ENVIRONMENT CLANG_FORMAT=${DPNAV_CLANG_FORMAT})
+endif()

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "core/planning/map.h"
 #include "core/io/map_io.h"
+#include "core/planning/map.h"
 #include "core/planning/prepared_map.h"
 
 namespace dpnav::cli {

@@ -17,9 +17,9 @@
 #include "client/cli/commands.h"
 #include "client/cli/map_loading.h"
 #include "core/io/map_io.h"
+#include "core/io/scenario.h"
 #include "core/planning/planner.h"
 #include "core/planning/prepared_map.h"
-#include "core/io/scenario.h"
 
 namespace dpnav::cli {
 namespace {

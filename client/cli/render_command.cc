@@ -17,15 +17,15 @@
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli/map_loading.h"
-#include "core/render/render_plan.h"
-#include "core/render/render_png.h"
-#include "core/render/render_thinning.h"
 #include "core/io/map_io.h"
+#include "core/io/scenario.h"
 #include "core/planning/planner.h"
 #include "core/planning/prepared_map.h"
 #include "core/planning/raster.h"
 #include "core/render/render.h"
-#include "core/io/scenario.h"
+#include "core/render/render_plan.h"
+#include "core/render/render_png.h"
+#include "core/render/render_thinning.h"
 
 namespace dpnav::cli {
 namespace {

@@ -5,9 +5,9 @@
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "core/io/map_io.h"
 #include "core/planning/collision.h"
 #include "core/planning/map.h"
-#include "core/io/map_io.h"
 #include "dpnav/client.h"
 
 namespace dpnav::loadtest {

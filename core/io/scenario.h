@@ -20,8 +20,8 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "core/planning/geometry.h"
 #include "core/io/map_io.h"
+#include "core/planning/geometry.h"
 
 namespace dpnav {
 

@@ -184,8 +184,9 @@ PlanOutcome RefineDpPlus(const Polyline& initial, const CollisionChecker& checke
                          const DpOptions& options, const StopCondition& stop, Polyline* out,
                          PlanCounters* counters, const VisibilityGraph* visibility) {
   if (planning_internal::ObstacleView(checker).supported()) {
-    return planning_internal::RefinePlus(initial, checker, options, planning_internal::DpPlusTuning(), stop, out,
-                                counters, visibility);
+    return planning_internal::RefinePlus(initial, checker, options,
+                                         planning_internal::DpPlusTuning(), stop, out, counters,
+                                         visibility);
   }
   // A map kind without corner access: the paper's DP, coarse to fine.
   Polyline path = Dedup(initial);

@@ -9,15 +9,24 @@ namespace dpnav {
 
 absl::string_view PlanOutcomeName(PlanOutcome outcome) {
   switch (outcome) {
-    case PlanOutcome::kOk: return "OK";
-    case PlanOutcome::kStartOutsideMap: return "START_OUTSIDE_MAP";
-    case PlanOutcome::kGoalOutsideMap: return "GOAL_OUTSIDE_MAP";
-    case PlanOutcome::kStartOccupied: return "START_OCCUPIED";
-    case PlanOutcome::kGoalOccupied: return "GOAL_OCCUPIED";
-    case PlanOutcome::kNoPath: return "NO_PATH";
-    case PlanOutcome::kDeadlineExceeded: return "DEADLINE_EXCEEDED";
-    case PlanOutcome::kCancelled: return "CANCELLED";
-    case PlanOutcome::kInvalidArgument: return "INVALID_ARGUMENT";
+    case PlanOutcome::kOk:
+      return "OK";
+    case PlanOutcome::kStartOutsideMap:
+      return "START_OUTSIDE_MAP";
+    case PlanOutcome::kGoalOutsideMap:
+      return "GOAL_OUTSIDE_MAP";
+    case PlanOutcome::kStartOccupied:
+      return "START_OCCUPIED";
+    case PlanOutcome::kGoalOccupied:
+      return "GOAL_OCCUPIED";
+    case PlanOutcome::kNoPath:
+      return "NO_PATH";
+    case PlanOutcome::kDeadlineExceeded:
+      return "DEADLINE_EXCEEDED";
+    case PlanOutcome::kCancelled:
+      return "CANCELLED";
+    case PlanOutcome::kInvalidArgument:
+      return "INVALID_ARGUMENT";
     case PlanOutcome::kPlannerUnavailable:
       return "PLANNER_UNAVAILABLE";
   }
@@ -48,9 +57,12 @@ absl::Status OutcomeToStatus(PlanOutcome outcome, absl::string_view message) {
       return absl::InvalidArgumentError(text);
     case PlanOutcome::kStartOccupied:
     case PlanOutcome::kGoalOccupied:
-    case PlanOutcome::kNoPath: return absl::FailedPreconditionError(text);
-    case PlanOutcome::kDeadlineExceeded: return absl::DeadlineExceededError(text);
-    case PlanOutcome::kCancelled: return absl::CancelledError(text);
+    case PlanOutcome::kNoPath:
+      return absl::FailedPreconditionError(text);
+    case PlanOutcome::kDeadlineExceeded:
+      return absl::DeadlineExceededError(text);
+    case PlanOutcome::kCancelled:
+      return absl::CancelledError(text);
     case PlanOutcome::kPlannerUnavailable:
       return absl::FailedPreconditionError(text);
   }

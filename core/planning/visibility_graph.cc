@@ -184,7 +184,8 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
   auto try_pair = [&](uint32_t b) -> absl::Status {
     const auto [xb, yb] = lattice[b];
     for (int k = 0; k < num_blockers; ++k) {
-      if (planning_internal::SegmentCrossesCell(xa, ya, xb, yb, blockers[k].first, blockers[k].second)) {
+      if (planning_internal::SegmentCrossesCell(xa, ya, xb, yb, blockers[k].first,
+                                                blockers[k].second)) {
         std::rotate(blockers, blockers + k, blockers + k + 1);  // Move to front.
         return absl::OkStatus();
       }

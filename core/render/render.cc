@@ -7,8 +7,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "core/render/internal/render_cells.h"
 #include "core/planning/status_macros.h"
+#include "core/render/internal/render_cells.h"
 
 namespace dpnav {
 namespace {
@@ -282,8 +282,8 @@ absl::StatusOr<std::string> RenderSvg(const RenderInput& input, const RenderOpti
   }
   for (const RenderRaster& layer : input.rasters) {
     const Raster& r = *layer.raster;
-    AppendCellPath(render_internal::MergeCells(r.width, r.height, r.free), frame, r.origin, r.resolution,
-                   "raster", XmlEscape(layer.color), layer.opacity, &out);
+    AppendCellPath(render_internal::MergeCells(r.width, r.height, r.free), frame, r.origin,
+                   r.resolution, "raster", XmlEscape(layer.color), layer.opacity, &out);
   }
   if (input.skeleton != nullptr && options.draw_skeleton) {
     AppendSkeleton(*input.skeleton, frame, options.draw_skeleton_vertices, &out);

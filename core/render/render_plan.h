@@ -12,8 +12,8 @@
 #include "core/planning/collision.h"
 #include "core/planning/plan_types.h"
 #include "core/planning/prepared_map.h"
-#include "core/render/render.h"
 #include "core/planning/stop_condition.h"
+#include "core/render/render.h"
 
 namespace dpnav {
 

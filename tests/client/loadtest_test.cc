@@ -10,8 +10,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "core/planning/collision.h"
 #include "core/io/map_io.h"
+#include "core/planning/collision.h"
 #include "dpnav/client.h"
 #include "dpnav/v1/record.pb.h"
 #include "google/protobuf/io/zero_copy_stream_impl.h"

@@ -7,8 +7,8 @@
 #include <variant>
 
 #include "absl/strings/string_view.h"
-#include "core/planning/map.h"
 #include "core/io/map_io.h"
+#include "core/planning/map.h"
 #include "tests/fuzz/fuzz_check.h"
 
 namespace {

@@ -492,8 +492,7 @@ const std::vector<Malformed>& MalformedCases() {
       {"malformed map id",
        [](auto& s, auto&) { return PlanWith(s, "../../etc/passwd", [](auto*) {}); },
        grpc::StatusCode::INVALID_ARGUMENT},
-      {"unknown map id",
-       [&](auto& s, auto&) { return PlanWith(s, kUnknownMapId, [](auto*) {}); },
+      {"unknown map id", [&](auto& s, auto&) { return PlanWith(s, kUnknownMapId, [](auto*) {}); },
        grpc::StatusCode::NOT_FOUND},
       {"NaN start x",
        [&](auto& s, auto& m) {
@@ -565,7 +564,8 @@ const std::vector<Malformed>& MalformedCases() {
       {"batch with an empty map id", [](auto& s, auto&) { return Batch(s, "", 2); },
        grpc::StatusCode::INVALID_ARGUMENT},
       // ValidatePath.
-      {"empty path", [](auto& s, auto& m) { return ValidateCall(s, m, {}); }, grpc::StatusCode::INVALID_ARGUMENT},
+      {"empty path", [](auto& s, auto& m) { return ValidateCall(s, m, {}); },
+       grpc::StatusCode::INVALID_ARGUMENT},
       // (A one-point path is valid input: see server_contract_test's
       // StartEqualsGoalPlansAPathThatValidates.)
       {"NaN path point",

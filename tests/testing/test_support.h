@@ -13,10 +13,11 @@ std::optional<std::string> SharedDir();
 
 // Use at the top of a test that needs ../shared:
 //   DPNAV_REQUIRE_SHARED(dir);  // skips with a message when absent.
-#define DPNAV_REQUIRE_SHARED(var)                                                 \
-  auto var##_opt = ::dpnav::testing::SharedDir();                                 \
-  if (!var##_opt) GTEST_SKIP() << "../shared is absent (it is not part of the "   \
-                                  "repository); skipping this data-driven test"; \
+#define DPNAV_REQUIRE_SHARED(var)                                  \
+  auto var##_opt = ::dpnav::testing::SharedDir();                  \
+  if (!var##_opt)                                                  \
+    GTEST_SKIP() << "../shared is absent (it is not part of the "  \
+                    "repository); skipping this data-driven test"; \
   const std::string var = *var##_opt
 
 }  // namespace dpnav::testing

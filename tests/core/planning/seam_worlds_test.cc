@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "core/io/map_io.h"
+#include "core/io/scenario.h"
 #include "core/planning/planner.h"
 #include "core/planning/prepared_map.h"
-#include "core/io/scenario.h"
 #include "gtest/gtest.h"
 #include "testing/brute_force.h"
 #include "testing/test_support.h"

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "absl/time/clock.h"
+#include "core/io/map_io.h"
+#include "core/io/scenario.h"
 #include "core/planning/collision.h"
 #include "core/planning/internal/visibility_grid.h"
 #include "core/planning/internal/visibility_tangent.h"
-#include "core/io/map_io.h"
-#include "core/io/scenario.h"
 #include "gtest/gtest.h"
 #include "testing/brute_force.h"
 #include "testing/test_support.h"

@@ -21,12 +21,12 @@
 #include "absl/strings/str_split.h"
 #include "core/planning/collision.h"
 #include "core/planning/dp_refiner.h"
+#include "core/planning/prepared_map.h"
+#include "core/planning/thinning.h"
 #include "core/render/internal/render_cells.h"
 #include "core/render/render_plan.h"
 #include "core/render/render_png.h"
 #include "core/render/render_thinning.h"
-#include "core/planning/prepared_map.h"
-#include "core/planning/thinning.h"
 #include "gtest/gtest.h"
 
 namespace dpnav {
@@ -569,8 +569,7 @@ TEST(ThinningAfterTest, StepsShrinkMonotonicallyToTheFullThinning) {
 
   // The caller's stop still stops it.
   StopCondition cancelled(absl::InfiniteFuture(), [] { return true; });
-  EXPECT_EQ(ThinningAfter(free, 5, cancelled).status().code(),
-            absl::StatusCode::kCancelled);
+  EXPECT_EQ(ThinningAfter(free, 5, cancelled).status().code(), absl::StatusCode::kCancelled);
   Raster bad = free;
   bad.free.pop_back();
   EXPECT_EQ(ThinningAfter(bad, 5).status().code(), absl::StatusCode::kInvalidArgument);
@@ -665,8 +664,7 @@ TEST(PlanPicturePathsTest, SkeletonPathFirstThenPlannersAndTheirIterations) {
   // Bad DP options are an error.
   req.start = Vec2(5, 45);
   req.dp.window = 99;
-  EXPECT_EQ(PlanPicturePaths(**prepared, req).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(PlanPicturePaths(**prepared, req).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace
