@@ -147,5 +147,5 @@ TEST(MapStore, KeepsTheSourceKindAndReadsFilesWithoutIt) {
             absl::StatusCode::kDataLoss);
 }
 
-// The request checks' non-finite guard, each coordinate of each call.}  // namespace
+}  // namespace
 }  // namespace dpnav::server

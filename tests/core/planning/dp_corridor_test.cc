@@ -82,8 +82,13 @@ Search RunSearch(const std::vector<Corner>& corners, const CollisionChecker& che
                  double weight = 1, uint64_t max_checks = kNoBudget,
                  const StopCondition& stop = {}) {
   Search r;
-  r.found = CorridorSearch(corners, checker, view, s, g, bound, max_checks, kNoBudget, weight, kInf,
-                           stop, &r.path, &r.stats);
+  CorridorLimits limits;
+  limits.bound = bound;
+  limits.max_checks = max_checks;
+  limits.max_relaxations = kNoBudget;
+  limits.weight = weight;
+  limits.max_edge = kInf;
+  r.found = CorridorSearch(corners, checker, view, s, g, limits, stop, &r.path, &r.stats);
   return r;
 }
 
