@@ -82,7 +82,7 @@ Search RunSearch(const std::vector<Corner>& corners, const CollisionChecker& che
                  double weight = 1, uint64_t max_checks = kNoBudget,
                  const StopCondition& stop = {}) {
   Search r;
-  CorridorLimits limits;
+  planning_internal::CorridorLimits limits;
   limits.bound = bound;
   limits.max_checks = max_checks;
   limits.max_relaxations = kNoBudget;
