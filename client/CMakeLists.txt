@@ -4,6 +4,10 @@
 if(DPNAV_BUILD_SERVER)
   add_library(dpnav_client STATIC
     src/client.cc
+    src/client_impl.cc
+    src/client_names.cc
+    src/client_options.cc
+    src/client_plan_calls.cc
     src/map_file.cc)
   target_include_directories(dpnav_client PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -6,6 +6,7 @@
    core/render; core/io and core/render do not include each other; nothing in
    core/ includes server/, client/ or tests/.
 3. core/planning is what a robot embeds: no protobuf, gRPC or YAML headers.
+4. client/src/'s headers (client_internal.h) are private to client/src/.
 
 Usage: python3 scripts/check_includes.py [REPO_ROOT]   (exit 1 on a violation)
 """
@@ -56,6 +57,9 @@ def main():
                     if not (path.startswith(f'core/{owner}/') or
                             path.startswith(f'tests/core/{owner}/')):
                         problems.append(f'{path}:{number}: includes {inc}, private to core/{owner}/')
+                if (inc.startswith('client/src/') or inc == 'client_internal.h') and \
+                        not path.startswith('client/src/'):
+                    problems.append(f'{path}:{number}: includes {inc}, private to client/src/')
                 for prefix, pattern, why in FORBIDDEN:
                     if path.startswith(prefix) and pattern.search(inc):
                         problems.append(f'{path}:{number}: may not include {inc} ({why})')
