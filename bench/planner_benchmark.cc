@@ -18,7 +18,11 @@
 // on the same file. A markdown table on stdout.
 //
 //   build-*/bench/planner_benchmark --quality [--limit=200] [--reps=3]
-//       [--planners=dp_plus,dp,skeleton,visibility] [--only=SUBSTRING]
+//       [--planners=dp_plus,dp,skeleton,visibility] [--only=SUBSTRING] [--spread]
+//
+// --spread takes the `limit` queries spread evenly over the file (index
+// i * n / limit, i < limit) instead of the first ones: single-map scenario
+// files are sorted by length, so the first queries are the shortest.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -178,7 +182,16 @@ struct QualityArgs {
   std::vector<PlannerKind> planners = {PlannerKind::kDpPlus, PlannerKind::kDp,
                                        PlannerKind::kSkeleton, PlannerKind::kVisibility};
   std::string only;
+  bool spread = false;
 };
+
+// Scenario indices to plan: the first `limit`, or `limit` spread evenly.
+std::vector<size_t> QueryIndices(size_t n, size_t limit, bool spread) {
+  std::vector<size_t> idx;
+  for (size_t i = 0; i < n && i < limit; ++i)
+    idx.push_back(spread && limit < n ? i * n / limit : i);
+  return idx;
+}
 
 struct Tally {
   int queries = 0, found = 0, invalid = 0, below_optimum = 0;
@@ -226,7 +239,7 @@ bool QualityFile(const std::string& name, const std::string& map_path, const std
   const double vis_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tv).count();
   std::vector<Tally> tally(args.planners.size());
-  for (size_t k = 0; k < scen->size() && k < args.limit; ++k) {
+  for (const size_t k : QueryIndices(scen->size(), args.limit, args.spread)) {
     const auto [s, g] = QueryPoints(*format, (*scen)[k]);
     const double best = *format == MapFormat::kMovingAi ? optimal[k].optimal : (*scen)[k].optimal;
     for (size_t p = 0; p < args.planners.size(); ++p) {
@@ -349,6 +362,8 @@ bool ParseQuality(int argc, char** argv, QualityArgs* args, bool* bad) {
       args->reps = std::max(1, std::atoi(v.c_str()));
     } else if (value("--only", &v)) {
       args->only = v;
+    } else if (a == "--spread") {
+      args->spread = true;
     } else if (value("--planners", &v)) {
       args->planners.clear();
       size_t at = 0;
