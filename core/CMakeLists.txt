@@ -41,3 +41,10 @@ dpnav_core_library(dpnav_render dpnav::render render)
 target_link_libraries(dpnav_render
   PUBLIC dpnav_planning absl::status absl::statusor absl::strings absl::time
   PRIVATE Threads::Threads)
+
+# fleet/  dpnav::fleet  conflict-free timed paths for many robots (prioritized
+#                       planning with continuous-time SIPP); planning only.
+dpnav_core_library(dpnav_fleet dpnav::fleet fleet)
+target_link_libraries(dpnav_fleet
+  PUBLIC dpnav_planning absl::status absl::statusor absl::strings absl::time absl::span
+         absl::flat_hash_map)

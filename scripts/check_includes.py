@@ -3,7 +3,7 @@
 
 1. core/<m>/internal/ is private to core/<m>/ and its tests, tests/core/<m>/.
 2. Dependencies point down: core/planning includes neither core/io nor
-   core/render; core/io and core/render do not include each other; nothing in
+   core/render nor core/fleet; core/fleet includes only core/planning; core/io and core/render do not include each other; nothing in
    core/ includes server/, client/ or tests/.
 3. core/planning is what a robot embeds: no protobuf, gRPC or YAML headers.
 
@@ -20,6 +20,10 @@ FORBIDDEN = [
     ('core/planning/', re.compile(r'^core/(io|render)/'), 'dependencies point down'),
     ('core/planning/', re.compile(r'^(google/protobuf/|grpc|yaml-cpp/)|\.pb\.h$'),
      'no protobuf, gRPC or YAML in the planning library'),
+    ('core/fleet/', re.compile(r'^core/(io|render)/'), 'fleet depends on planning only'),
+    ('core/fleet/', re.compile(r'^(google/protobuf/|grpc|yaml-cpp/)|\.pb\.h$'),
+     'no protobuf, gRPC or YAML in the fleet library'),
+    ('core/planning/', re.compile(r'^core/fleet/'), 'dependencies point down'),
     ('core/io/', re.compile(r'^core/render/'), 'io and render are siblings'),
     ('core/render/', re.compile(r'^core/io/'), 'io and render are siblings'),
     ('core/', re.compile(r'^(server|client|tests)/'), 'core/ is the bottom layer'),

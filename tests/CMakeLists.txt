@@ -50,17 +50,20 @@ if("thread" IN_LIST DPNAV_SANITIZE)
 endif()
 
 set(DPNAV_CORE_LIBS dpnav_planning dpnav_map_io dpnav_render)
-add_library(dpnav_testing STATIC testing/test_support.cc testing/brute_force.cc)
+add_library(dpnav_testing STATIC testing/test_support.cc testing/brute_force.cc
+            testing/fleet_checker.cc)
 target_include_directories(dpnav_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dpnav_testing PRIVATE ${DPNAV_WARNINGS})
 target_compile_definitions(dpnav_testing PRIVATE DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(dpnav_testing PUBLIC dpnav_planning dpnav_map_io GTest::gtest)
+target_link_libraries(dpnav_testing PUBLIC dpnav_planning dpnav_fleet dpnav_map_io GTest::gtest)
 
 # Tests mirror the libraries: tests/core/<folder>/ tests core/<folder>/ (and
 # only these may include that folder's internal/ headers).
 set(DPNAV_TEST_LIBS dpnav_planning dpnav_map_io dpnav_testing)
 dpnav_add_tests(core/planning)
 dpnav_add_tests(core/io)
+set(DPNAV_TEST_LIBS dpnav_fleet dpnav_planning dpnav_map_io dpnav_testing)
+dpnav_add_tests(core/fleet)
 set(DPNAV_TEST_LIBS dpnav_render dpnav_planning dpnav_map_io dpnav_testing)
 dpnav_add_tests(core/render)
 find_package(EXPAT REQUIRED)

@@ -1,0 +1,249 @@
+#include "core/fleet/internal/sipp.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+#include <tuple>
+
+#include "absl/container/flat_hash_map.h"
+
+namespace dpnav::fleet_internal {
+
+ReservationTable::ReservationTable(const Box& bounds, double max_radius) : bounds_(bounds) {
+  const double extent = std::max({bounds.Width(), bounds.Height(), 1e-9});
+  // Cells about as wide as the widest clearance, but never more than 512 a
+  // side: a query then looks at a few cells around each point of its move.
+  cell_ = std::max(2 * max_radius + kClearanceMargin, extent / 512);
+  nx_ = std::max(1, static_cast<int>(std::ceil(bounds.Width() / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(bounds.Height() / cell_)));
+  cells_.resize(static_cast<size_t>(nx_) * ny_);
+}
+
+void ReservationTable::Clear() {
+  for (int c : touched_cells_) cells_[c].clear();
+  touched_cells_.clear();
+  segments_.clear();
+  stamp_.clear();
+}
+
+void ReservationTable::CellsAlong(const Vec2& p, const Vec2& q, int grow,
+                                  std::vector<int>* cells) const {
+  cells->clear();
+  // Samples at most half a cell apart: every point of p-q is within a
+  // quarter cell of one, which the neighbourhood `grow` accounts for.
+  const int n = 1 + static_cast<int>(std::ceil((q - p).norm() / (0.5 * cell_)));
+  for (int k = 0; k <= n; ++k) {
+    const Vec2 s = p + (q - p) * (static_cast<double>(k) / n);
+    const int ix =
+        std::clamp(static_cast<int>(std::floor((s.x() - bounds_.min.x()) / cell_)), 0, nx_ - 1);
+    const int iy =
+        std::clamp(static_cast<int>(std::floor((s.y() - bounds_.min.y()) / cell_)), 0, ny_ - 1);
+    for (int y = std::max(0, iy - grow); y <= std::min(ny_ - 1, iy + grow); ++y) {
+      for (int x = std::max(0, ix - grow); x <= std::min(nx_ - 1, ix + grow); ++x) {
+        cells->push_back(y * nx_ + x);
+      }
+    }
+  }
+  std::sort(cells->begin(), cells->end());
+  cells->erase(std::unique(cells->begin(), cells->end()), cells->end());
+}
+
+void ReservationTable::Add(int robot, const TimedPath& path, double radius) {
+  if (path.empty()) return;
+  auto insert = [&](const TimedSegment& seg) {
+    const int id = static_cast<int>(segments_.size());
+    segments_.push_back(seg);
+    stamp_.push_back(0);
+    CellsAlong(seg.a, seg.b, 0, &scratch_cells_);
+    for (int c : scratch_cells_) {
+      if (cells_[c].empty()) touched_cells_.push_back(c);
+      cells_[c].push_back(id);
+    }
+  };
+  for (size_t k = 0; k + 1 < path.size(); ++k) {
+    if (path[k + 1].t <= path[k].t) continue;
+    insert({path[k].p, path[k + 1].p, path[k].t, path[k + 1].t, radius, robot});
+  }
+  insert({path.back().p, path.back().p, path.back().t, kForever, radius, robot});
+}
+
+template <typename F>
+void ReservationTable::ForNear(const Vec2& p, const Vec2& q, F&& f) {
+  if (segments_.empty()) return;
+  // Clearances are at most 2 * max_radius + margin <= one cell; samples add
+  // a quarter cell on each side.
+  CellsAlong(p, q, 2, &scratch_cells_);
+  if (++epoch_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  for (int c : scratch_cells_) {
+    for (int id : cells_[c]) {
+      if (stamp_[id] == epoch_) continue;
+      stamp_[id] = epoch_;
+      f(id);
+    }
+  }
+}
+
+std::vector<Interval> ReservationTable::SafeIntervals(const Vec2& v, double radius) {
+  std::vector<Interval> unsafe;
+  ForNear(v, v, [&](int id) {
+    const TimedSegment& seg = segments_[id];
+    double lo, hi;
+    if (PointConflict(v, radius + seg.radius + kClearanceMargin, seg, &lo, &hi)) {
+      unsafe.push_back({lo, hi});
+    }
+  });
+  std::sort(unsafe.begin(), unsafe.end(),
+            [](const Interval& a, const Interval& b) { return a.lo < b.lo; });
+  std::vector<Interval> safe;
+  double free_from = 0;
+  size_t k = 0;
+  while (k < unsafe.size()) {
+    // Merge conflicts that overlap or touch (a robot passing from one of its
+    // segments to the next is one conflict).
+    double lo = unsafe[k].lo, hi = unsafe[k].hi;
+    for (++k; k < unsafe.size() && unsafe[k].lo <= hi; ++k) hi = std::max(hi, unsafe[k].hi);
+    if (lo >= free_from) safe.push_back({free_from, lo});
+    free_from = std::max(free_from, hi);
+    if (free_from == kForever) return safe;
+  }
+  safe.push_back({free_from, kForever});
+  return safe;
+}
+
+double ReservationTable::EarliestDeparture(const Vec2& p, const Vec2& q, double dur, double radius,
+                                           double s_min, double s_max) {
+  std::vector<int> near;
+  ForNear(p, q, [&](int id) {
+    const TimedSegment& seg = segments_[id];
+    if (seg.t1 >= s_min && seg.t0 <= s_max + dur) near.push_back(id);
+  });
+  double s = s_min;
+  // Blocked departures against one segment form an interval, and s only
+  // grows, so each segment is skipped at most once.
+  for (bool moved = true; moved;) {
+    moved = false;
+    for (int id : near) {
+      const TimedSegment& seg = segments_[id];
+      const double clearance = radius + seg.radius + kClearanceMargin;
+      if (ClosestApproach(p, q, s, dur, seg) >= clearance) continue;
+      if (seg.t1 == kForever) return kForever;  // Parked for ever in the way.
+      double bad = s;
+      double good = seg.t1 + std::max(1e-9, 1e-12 * std::abs(seg.t1));
+      for (int it = 0; it < 64 && good - bad > 1e-10 * (1 + std::abs(good)); ++it) {
+        const double mid = 0.5 * (bad + good);
+        if (ClosestApproach(p, q, mid, dur, seg) < clearance) {
+          bad = mid;
+        } else {
+          good = mid;
+        }
+      }
+      s = good;
+      if (s > s_max) return kForever;
+      moved = true;
+    }
+  }
+  return s;
+}
+
+namespace {
+
+struct State {
+  int node;
+  int interval;
+  double g;
+  int parent;
+  double depart;  // From the parent's node.
+};
+
+}  // namespace
+
+SearchResult SearchRobot(const Roadmap& roadmap, const RobotSearch& search, ReservationTable& table,
+                         const StopCondition& stop, TimedPath* path) {
+  const std::vector<double>& h = *search.to_goal;
+  absl::flat_hash_map<int, std::vector<Interval>> intervals;
+  auto intervals_of = [&](int v) -> const std::vector<Interval>& {
+    auto it = intervals.find(v);
+    if (it == intervals.end()) {
+      it = intervals.emplace(v, table.SafeIntervals(roadmap.node(v), search.radius)).first;
+    }
+    return it->second;
+  };
+  std::vector<State> states;
+  absl::flat_hash_map<uint64_t, int> index;
+  auto key = [](int node, int interval) {
+    return (static_cast<uint64_t>(node) << 32) | static_cast<uint32_t>(interval);
+  };
+  using Item = std::tuple<double, double, int>;  // f, -g (later first on ties), state.
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+
+  const std::vector<Interval>& start_iv = intervals_of(search.start);
+  if (start_iv.empty() || start_iv[0].lo > 0) return SearchResult::kNoPath;
+  states.push_back({search.start, 0, 0.0, -1, 0.0});
+  index[key(search.start, 0)] = 0;
+  open.push({h[search.start] / search.speed, 0.0, 0});
+  std::vector<char> closed;
+  int64_t expansions = 0;
+  while (!open.empty()) {
+    auto [f, neg_g, id] = open.top();
+    open.pop();
+    const State cur = states[id];
+    if (-neg_g > cur.g) continue;  // Stale entry.
+    if (static_cast<size_t>(id) < closed.size() && closed[id]) continue;
+    if (closed.size() <= static_cast<size_t>(id)) closed.resize(states.size(), 0);
+    closed[id] = 1;
+    const Interval here = intervals_of(cur.node)[cur.interval];
+    if (cur.node == search.goal && here.hi == kForever) {
+      std::vector<int> chain;
+      for (int s = id; s >= 0; s = states[s].parent) chain.push_back(s);
+      std::reverse(chain.begin(), chain.end());
+      path->clear();
+      for (size_t k = 0; k < chain.size(); ++k) {
+        const State& st = states[chain[k]];
+        path->push_back({roadmap.node(st.node), st.g});
+        if (k + 1 < chain.size() && states[chain[k + 1]].depart > st.g) {
+          path->push_back({roadmap.node(st.node), states[chain[k + 1]].depart});
+        }
+      }
+      return SearchResult::kFound;
+    }
+    if (++expansions % 128 == 0 && stop.ShouldStop()) return SearchResult::kStopped;
+    if (search.max_expansions > 0 && expansions > search.max_expansions) {
+      return SearchResult::kExhausted;
+    }
+    const Vec2 pv = roadmap.node(cur.node);
+    for (const Roadmap::Edge& e : roadmap.edges(cur.node)) {
+      if (h[e.to] == kForever) continue;
+      const double dur = e.length / search.speed;
+      const Vec2 pu = roadmap.node(e.to);
+      const std::vector<Interval>& ivs = intervals_of(e.to);
+      for (size_t j = 0; j < ivs.size(); ++j) {
+        const Interval J = ivs[j];
+        if (J.hi < cur.g + dur) continue;
+        if (J.lo > here.hi + dur) break;
+        const double dmin = std::max(cur.g, J.lo - dur);
+        const double dmax = std::min(here.hi, J.hi - dur);
+        if (dmin > dmax) continue;
+        const double dep = table.EarliestDeparture(pv, pu, dur, search.radius, dmin, dmax);
+        if (dep == kForever) continue;
+        const double arr = dep + dur;
+        auto [it, inserted] = index.try_emplace(key(e.to, static_cast<int>(j)), states.size());
+        if (inserted) {
+          states.push_back({e.to, static_cast<int>(j), arr, id, dep});
+        } else {
+          State& st = states[it->second];
+          if (arr >= st.g) continue;
+          st.g = arr;
+          st.parent = id;
+          st.depart = dep;
+        }
+        open.push({arr + h[e.to] / search.speed, -arr, it->second});
+      }
+    }
+  }
+  return SearchResult::kNoPath;
+}
+
+}  // namespace dpnav::fleet_internal
