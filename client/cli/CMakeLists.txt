@@ -7,7 +7,7 @@ file(GLOB DPNAV_CLI_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(dpnav ${DPNAV_CLI_SRCS})
 target_compile_options(dpnav PRIVATE ${DPNAV_WARNINGS})
 target_include_directories(dpnav PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(dpnav PRIVATE dpnav_planning dpnav_map_io dpnav_render nlohmann_json::nlohmann_json absl::strings
+target_link_libraries(dpnav PRIVATE dpnav_planning dpnav_fleet dpnav_map_io dpnav_render nlohmann_json::nlohmann_json absl::strings
                                     absl::str_format absl::time)
 
 include(GNUInstallDirs)

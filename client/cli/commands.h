@@ -24,6 +24,10 @@ inline constexpr int kExitUsage = 2;  // Bad flags or arguments.
 //   [--window W] [--cell C] [--limit N] [--unknown-is-free]
 int RunPlanBatch(int argc, char** argv);
 
+// dpnav plan-fleet --map FILE --scen FILE --agents N [--radius R] [--speed V]
+//   [--time-limit SECONDS] [--seed S] [--unknown-is-free]
+int RunPlanFleet(int argc, char** argv);
+
 // dpnav paper-tables --worlds DIR [--window W] [--cell C]
 int RunPaperTables(int argc, char** argv);
 

@@ -227,6 +227,9 @@ FleetResult PlanFleet(const Map& map, absl::Span<const FleetRobot> robots,
   if (!options.given_order_first) {
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return alone(a) > alone(b); });
   }
+  // Sum of single-robot travel times: no order can do better.
+  double alone_sum = 0;
+  for (int k = 0; k < n; ++k) alone_sum += alone(k);
   double permutations = 1;
   for (int k = 2; k <= n && permutations < 1e9; ++k) permutations *= k;
   std::set<std::vector<int>> tried;
@@ -254,6 +257,7 @@ FleetResult PlanFleet(const Map& map, absl::Span<const FleetRobot> robots,
         have_best = true;
       }
       failures_in_row = 0;
+      if (best.sum <= alone_sum * (1 + 1e-12)) break;  // Optimal.
       std::shuffle(order.begin(), order.end(), rng);
       continue;
     }

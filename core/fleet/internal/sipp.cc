@@ -11,12 +11,17 @@ namespace dpnav::fleet_internal {
 
 ReservationTable::ReservationTable(const Box& bounds, double max_radius) : bounds_(bounds) {
   const double extent = std::max({bounds.Width(), bounds.Height(), 1e-9});
-  // Cells about as wide as the widest clearance, but never more than 512 a
-  // side: a query then looks at a few cells around each point of its move.
-  cell_ = std::max(2 * max_radius + kClearanceMargin, extent / 512);
+  // Cells four times the widest clearance (but at most 256 a side): a query
+  // then looks at the 3 x 3 cells around each sample of its move.
+  const double clearance = 2 * max_radius + kClearanceMargin;
+  cell_ = std::max(4 * clearance, extent / 256);
+  // Samples (of insertions and of queries) are half a cell apart, so each
+  // point of a segment is within a quarter cell of one of its samples.
+  grow_ = static_cast<int>(std::ceil((clearance + 0.5 * cell_) / cell_));
   nx_ = std::max(1, static_cast<int>(std::ceil(bounds.Width() / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(bounds.Height() / cell_)));
   cells_.resize(static_cast<size_t>(nx_) * ny_);
+  cell_stamp_.assign(cells_.size(), 0);
 }
 
 void ReservationTable::Clear() {
@@ -26,9 +31,12 @@ void ReservationTable::Clear() {
   stamp_.clear();
 }
 
-void ReservationTable::CellsAlong(const Vec2& p, const Vec2& q, int grow,
-                                  std::vector<int>* cells) const {
+void ReservationTable::CellsAlong(const Vec2& p, const Vec2& q, int grow, std::vector<int>* cells) {
   cells->clear();
+  if (++cell_epoch_ == 0) {
+    std::fill(cell_stamp_.begin(), cell_stamp_.end(), 0);
+    cell_epoch_ = 1;
+  }
   // Samples at most half a cell apart: every point of p-q is within a
   // quarter cell of one, which the neighbourhood `grow` accounts for.
   const int n = 1 + static_cast<int>(std::ceil((q - p).norm() / (0.5 * cell_)));
@@ -40,12 +48,13 @@ void ReservationTable::CellsAlong(const Vec2& p, const Vec2& q, int grow,
         std::clamp(static_cast<int>(std::floor((s.y() - bounds_.min.y()) / cell_)), 0, ny_ - 1);
     for (int y = std::max(0, iy - grow); y <= std::min(ny_ - 1, iy + grow); ++y) {
       for (int x = std::max(0, ix - grow); x <= std::min(nx_ - 1, ix + grow); ++x) {
-        cells->push_back(y * nx_ + x);
+        const int c = y * nx_ + x;
+        if (cell_stamp_[c] == cell_epoch_) continue;
+        cell_stamp_[c] = cell_epoch_;
+        cells->push_back(c);
       }
     }
   }
-  std::sort(cells->begin(), cells->end());
-  cells->erase(std::unique(cells->begin(), cells->end()), cells->end());
 }
 
 void ReservationTable::Add(int robot, const TimedPath& path, double radius) {
@@ -70,9 +79,7 @@ void ReservationTable::Add(int robot, const TimedPath& path, double radius) {
 template <typename F>
 void ReservationTable::ForNear(const Vec2& p, const Vec2& q, F&& f) {
   if (segments_.empty()) return;
-  // Clearances are at most 2 * max_radius + margin <= one cell; samples add
-  // a quarter cell on each side.
-  CellsAlong(p, q, 2, &scratch_cells_);
+  CellsAlong(p, q, grow_, &scratch_cells_);
   if (++epoch_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
     epoch_ = 1;

@@ -49,10 +49,13 @@ class ReservationTable {
   // the clearance of the segment p-q (once each).
   template <typename F>
   void ForNear(const Vec2& p, const Vec2& q, F&& f);
-  void CellsAlong(const Vec2& p, const Vec2& q, int grow, std::vector<int>* cells) const;
+  void CellsAlong(const Vec2& p, const Vec2& q, int grow, std::vector<int>* cells);
 
   Box bounds_;
   double cell_ = 1;
+  int grow_ = 1;
+  std::vector<uint32_t> cell_stamp_;
+  uint32_t cell_epoch_ = 0;
   int nx_ = 1, ny_ = 1;
   std::vector<TimedSegment> segments_;
   std::vector<std::vector<int>> cells_;
