@@ -7,3 +7,10 @@ foreach(src ${bench_srcs})
   target_compile_definitions(${name} PRIVATE DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE dpnav_planning dpnav_map_io benchmark::benchmark)
 endforeach()
+
+# The tour benchmark's reference optimum (bench/README.md, waypoint tours).
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(dpnav-tour-oracle tour_oracle.cc)
+target_compile_options(dpnav-tour-oracle PRIVATE ${DPNAV_WARNINGS})
+target_include_directories(dpnav-tour-oracle PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(dpnav-tour-oracle PRIVATE dpnav_planning dpnav_map_io nlohmann_json::nlohmann_json)

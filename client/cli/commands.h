@@ -24,6 +24,10 @@ inline constexpr int kExitUsage = 2;  // Bad flags or arguments.
 //   [--window W] [--cell C] [--limit N] [--unknown-is-free]
 int RunPlanBatch(int argc, char** argv);
 
+// dpnav plan-tours --map FILE --tours FILE [--planner P] [--min-clearance C]
+//   [--robot-radius R] [--limit N] [--unknown-is-free]
+int RunPlanTours(int argc, char** argv);
+
 // dpnav paper-tables --worlds DIR [--window W] [--cell C]
 int RunPaperTables(int argc, char** argv);
 

@@ -20,6 +20,8 @@ constexpr Command kCommands[] = {
      "reproduce the paper's Tables 1 and 2 on a folder of rectangle worlds"},
     {"plan-batch", dpnav::cli::RunPlanBatch,
      "plan every query of a scenario file on a map file (JSON lines out)"},
+    {"plan-tours", dpnav::cli::RunPlanTours,
+     "plan waypoint tours (JSON lines) on a map file (JSON lines out)"},
     {"render", dpnav::cli::RunRender,
      "draw a map, its skeleton graph and planned paths as SVG (and PNG)"},
 };

@@ -92,6 +92,7 @@ TourResult PlanStitched(const PreparedMap& map, const TourRequest& req,
     const std::vector<Vec2> points = FreeRegionPoints(map.checker(), regions[k]);
     PlanResult leg;
     leg.outcome = PlanOutcome::kNoPath;
+    leg.message = "no sampled point of it is free";
     for (const Vec2& p : points) {
       PlanRequest pr;
       pr.start = at;
