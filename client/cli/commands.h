@@ -27,6 +27,9 @@ int RunPlanBatch(int argc, char** argv);
 // dpnav plan-fleet --map FILE --scen FILE --agents N [--radius R] [--speed V]
 //   [--time-limit SECONDS] [--seed S] [--unknown-is-free]
 int RunPlanFleet(int argc, char** argv);
+// dpnav plan-tours --map FILE --tours FILE [--planner P] [--min-clearance C]
+//   [--robot-radius R] [--limit N] [--unknown-is-free]
+int RunPlanTours(int argc, char** argv);
 
 // dpnav paper-tables --worlds DIR [--window W] [--cell C]
 int RunPaperTables(int argc, char** argv);

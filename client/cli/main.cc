@@ -22,6 +22,8 @@ constexpr Command kCommands[] = {
      "plan every query of a scenario file on a map file (JSON lines out)"},
     {"plan-fleet", dpnav::cli::RunPlanFleet,
      "conflict-free timed paths for the first N robots of a scenario (JSON lines out)"},
+    {"plan-tours", dpnav::cli::RunPlanTours,
+     "plan waypoint tours (JSON lines) on a map file (JSON lines out)"},
     {"render", dpnav::cli::RunRender,
      "draw a map, its skeleton graph and planned paths as SVG (and PNG)"},
 };
