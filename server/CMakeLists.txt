@@ -19,6 +19,8 @@ add_library(dpnav_server_lib STATIC
   map_codec.cc
   map_registry.cc
   map_store.cc
+  map_updates.cc
+  map_watch.cc
   metrics.cc
   metrics_http.cc
   planner_service.cc

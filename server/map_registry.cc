@@ -67,6 +67,7 @@ std::shared_ptr<MapRegistry::Entry> MapRegistry::EntryFromStored(StoredMap store
   entry->options = stored.options;
   entry->map = std::move(stored.map);
   entry->stats = stored.stats;
+  entry->version = std::move(stored.version);
   return entry;
 }
 
@@ -98,10 +99,17 @@ absl::StatusOr<std::shared_ptr<MapRegistry::Entry>> MapRegistry::FindOrLoad(
     absl::string_view id, const StopCondition& wait) {
   for (;;) {
     std::shared_ptr<PendingRegistration> pending;
+    std::shared_ptr<Entry> found;
     {
       absl::MutexLock lock(&mu_);
-      if (auto it = index_.find(id); it != index_.end()) return it->second;
+      if (auto it = index_.find(id); it != index_.end()) found = it->second;
       if (auto it = pending_.find(id); it != pending_.end()) pending = it->second;
+    }
+    if (found) {
+      std::vector<MapEvent> events;
+      if (!ExpireIfDue(found, &events)) return found;
+      Emit(events);
+      return absl::NotFoundError(absl::StrCat("map version '", id, "' expired"));
     }
     if (pending) {
       // Registered on this server right now: wait for it, then look again.
@@ -119,10 +127,95 @@ absl::StatusOr<std::shared_ptr<MapRegistry::Entry>> MapRegistry::FindOrLoad(
       return NotFound(id);
     }
     auto entry = EntryFromStored(*std::move(stored));
+    if (entry->version.ExpiredAt(absl::ToUnixMillis(Now()))) {
+      // Expired while no replica was looking: the first to see it removes it.
+      std::vector<MapEvent> events;
+      ExpireIfDue(entry, &events);
+      Emit(events);
+      return absl::NotFoundError(absl::StrCat("map version '", id, "' expired"));
+    }
     absl::MutexLock lock(&mu_);
     ++store_loads_;
     return IndexLocked(std::move(entry));
   }
+}
+
+bool MapRegistry::ExpireIfDue(const std::shared_ptr<Entry>& entry, std::vector<MapEvent>* events) {
+  if (!entry->version.ExpiredAt(absl::ToUnixMillis(Now()))) return false;
+  MapEvent event;
+  event.kind = MapEvent::Kind::kExpired;
+  {
+    absl::MutexLock lock(&mu_);
+    event.summary = SummaryLocked(*entry);
+    auto it = index_.find(entry->id);
+    if (it != index_.end() && it->second == entry) {
+      EraseLocked(entry->id);
+      ++expirations_;
+    }
+  }
+  if (options_.store != nullptr) {
+    absl::Status s = options_.store->Remove(entry->id);
+    if (!s.ok() && !absl::IsNotFound(s)) {
+      spdlog::error("map store: cannot remove expired {}: {}", entry->id,
+                    EscapeUntrusted(s.message()));
+    }
+  }
+  spdlog::info("map version {} expired", entry->id);
+  events->push_back(std::move(event));
+  return true;
+}
+
+void MapRegistry::Emit(const std::vector<MapEvent>& events) const {
+  if (!options_.on_event) return;
+  for (const MapEvent& e : events) options_.on_event(e);
+}
+
+size_t MapRegistry::ExpireDue() {
+  const int64_t now = absl::ToUnixMillis(Now());
+  std::vector<std::shared_ptr<Entry>> due;
+  {
+    absl::MutexLock lock(&mu_);
+    for (const auto& [id, entry] : index_) {
+      if (entry->version.ExpiredAt(now)) due.push_back(entry);
+    }
+  }
+  std::vector<MapEvent> events;
+  for (const auto& entry : due) ExpireIfDue(entry, &events);
+  Emit(events);
+  return events.size();
+}
+
+absl::StatusOr<MapRegistry::Registration> MapRegistry::Update(absl::string_view id,
+                                                              const MapEdit& edit,
+                                                              absl::Duration ttl) {
+  auto found = FindOrLoad(id, StopCondition());
+  if (!found.ok()) return found.status();
+  const std::shared_ptr<Entry> parent = *std::move(found);
+  const absl::Time start = absl::Now();
+  auto edited = ApplyMapEdit(*parent->map, edit);
+  if (!edited.ok()) return edited.status();
+  Canonicalize(&*edited);
+  CanonicalMap map;
+  map.source = parent->source;
+  map.options = parent->options;
+  map.map = std::make_shared<const Map>(*std::move(edited));
+  map.canonical_bytes = EncodeCanonicalMap(*map.map);
+  map.id = ComputeMapId(map.canonical_bytes, map.options);
+  MapVersion version;
+  version.parent_id = parent->id;
+  version.base_id = parent->version.is_version() ? parent->version.base_id : parent->id;
+  version.number = parent->version.number + 1;
+  version.changes = edit;
+  if (ttl > absl::ZeroDuration()) {
+    version.expires_unix_ms = std::max<int64_t>(1, absl::ToUnixMillis(Now() + ttl));
+  }
+  auto registered = RegisterVersion(map, version);
+  if (registered.ok() && !registered->already_registered) {
+    absl::MutexLock lock(&mu_);
+    ++updates_;
+    update_seconds_ += absl::ToDoubleSeconds(absl::Now() - start);
+  }
+  return registered;
 }
 
 absl::StatusOr<std::shared_ptr<const PreparedMap>> MapRegistry::Acquire(
@@ -243,12 +336,14 @@ MapSummary MapRegistry::SummaryLocked(const Entry& entry) const {
   s.bounds = MapBounds(*entry.map);
   s.options = entry.options;
   s.stats = entry.stats;
+  s.version = entry.version;
   auto it = entry.slots.find(RadiusKey(entry.options.robot_radius));
   s.cached = it != entry.slots.end() && it->second.prepared != nullptr;
   return s;
 }
 
-absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool* already) {
+absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map,
+                                                   const MapVersion& version, bool* already) {
   const MapStore* store = options_.store;
   if (store != nullptr && store->Contains(map.id)) {
     // Registered through another replica (or before a restart).
@@ -278,6 +373,7 @@ absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool
   stored.map = map.map;
   stored.stats = (*prepared)->stats();
   stored.registered_unix_ms = absl::ToUnixMillis(absl::Now());
+  stored.version = version;
   if (store != nullptr) {
     // Durable before the caller hears OK.
     if (absl::Status s = store->Put(stored); !s.ok()) return s;
@@ -293,6 +389,11 @@ absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map, bool
 }
 
 absl::StatusOr<MapRegistry::Registration> MapRegistry::Register(const CanonicalMap& map) {
+  return RegisterVersion(map, MapVersion());
+}
+
+absl::StatusOr<MapRegistry::Registration> MapRegistry::RegisterVersion(const CanonicalMap& map,
+                                                                       const MapVersion& version) {
   std::shared_ptr<PendingRegistration> pending;
   bool mine = false;
   {
@@ -313,7 +414,7 @@ absl::StatusOr<MapRegistry::Registration> MapRegistry::Register(const CanonicalM
     return Registration{*pending->result, true};
   }
   bool already = false;
-  absl::StatusOr<MapSummary> result = DoRegister(map, &already);
+  absl::StatusOr<MapSummary> result = DoRegister(map, version, &already);
   {
     absl::MutexLock lock(&mu_);
     pending_.erase(map.id);
@@ -321,6 +422,9 @@ absl::StatusOr<MapRegistry::Registration> MapRegistry::Register(const CanonicalM
   pending->result = result;
   pending->done.Notify();
   if (!result.ok()) return result.status();
+  if (!already && result->version.is_version()) {
+    Emit({MapEvent{MapEvent::Kind::kNewVersion, *result}});
+  }
   return Registration{*std::move(result), already};
 }
 
@@ -347,6 +451,7 @@ absl::StatusOr<MapSummary> MapRegistry::Get(absl::string_view id) {
 }
 
 std::vector<MapSummary> MapRegistry::List() {
+  ExpireDue();
   if (const MapStore* store = options_.store) {
     const std::vector<std::string> ids = store->ListIds();
     std::vector<std::string> missing, gone;
@@ -363,11 +468,24 @@ std::vector<MapSummary> MapRegistry::List() {
     gone.erase(std::remove_if(gone.begin(), gone.end(),
                               [&](const std::string& id) { return store->Contains(id); }),
                gone.end());
+    // Gone through another replica: deleted, or expired there first.
+    std::vector<MapEvent> events;
     if (!gone.empty()) {
+      const int64_t now = absl::ToUnixMillis(Now());
       absl::MutexLock lock(&mu_);
-      for (const std::string& id : gone) EraseLocked(id);
+      for (const std::string& id : gone) {
+        auto it = index_.find(id);
+        if (it == index_.end()) continue;
+        MapEvent e;
+        e.summary = SummaryLocked(*it->second);
+        e.kind = it->second->version.ExpiredAt(now) ? MapEvent::Kind::kExpired
+                                                    : MapEvent::Kind::kDeleted;
+        events.push_back(std::move(e));
+        EraseLocked(id);
+      }
     }
     for (const std::string& id : missing) (void)FindOrLoad(id, StopCondition());
+    Emit(events);
   }
   std::vector<MapSummary> out;
   absl::MutexLock lock(&mu_);
@@ -380,9 +498,15 @@ std::vector<MapSummary> MapRegistry::List() {
 
 absl::Status MapRegistry::Delete(absl::string_view id) {
   bool found = false;
+  MapEvent event;
+  event.kind = MapEvent::Kind::kDeleted;
+  event.summary.id = std::string(id);
   {
     absl::MutexLock lock(&mu_);
-    found = index_.contains(id);
+    if (auto it = index_.find(id); it != index_.end()) {
+      found = true;
+      event.summary = SummaryLocked(*it->second);
+    }
     EraseLocked(id);
   }
   if (options_.store != nullptr) {
@@ -393,7 +517,9 @@ absl::Status MapRegistry::Delete(absl::string_view id) {
       return s;
     }
   }
-  return found ? absl::OkStatus() : NotFound(id);
+  if (!found) return NotFound(id);
+  Emit({event});
+  return absl::OkStatus();
 }
 
 RegistryStats MapRegistry::Stats() const {
@@ -413,6 +539,10 @@ RegistryStats MapRegistry::Stats() const {
   s.corner_graph_seconds = prepared_time_.corner_graph_ms * 1e-3;
   s.preparation_failures = preparation_failures_;
   s.store_loads = store_loads_;
+  s.updates = updates_;
+  s.update_seconds = update_seconds_;
+  s.expirations = expirations_;
+  for (const auto& [id, entry] : index_) s.versions_held += entry->version.is_version() ? 1 : 0;
   return s;
 }
 

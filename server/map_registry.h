@@ -18,6 +18,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <list>
 #include <memory>
 #include <optional>
@@ -30,10 +31,13 @@
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
+#include "absl/time/time.h"
+#include "core/planning/map_edit.h"
 #include "core/planning/prepared_map.h"
 #include "core/planning/stop_condition.h"
 #include "server/map_codec.h"
 #include "server/map_store.h"
+#include "server/map_version.h"
 
 namespace dpnav::server {
 
@@ -46,6 +50,14 @@ struct MapSummary {
   MapOptions options;
   PrepareStats stats;   // Of the registered radius (from the store until prepared here).
   bool cached = false;  // The registered radius is prepared in memory now.
+  MapVersion version;   // A live map's version (UpdateMap); number 0 otherwise.
+};
+
+// What watchers hear about (server/map_watch.h).
+struct MapEvent {
+  enum class Kind { kNewVersion, kExpired, kDeleted };
+  Kind kind = Kind::kNewVersion;
+  MapSummary summary;  // The version (or map) the event is about.
 };
 
 struct RegistryStats {
@@ -64,6 +76,12 @@ struct RegistryStats {
   double corner_graph_seconds = 0;
   uint64_t preparation_failures = 0;
   uint64_t store_loads = 0;
+  // Live maps: versions made here by UpdateMap, their preparation time, the
+  // versions indexed now and those expired here.
+  uint64_t updates = 0;
+  double update_seconds = 0;
+  size_t versions_held = 0;
+  uint64_t expirations = 0;
 };
 
 class MapRegistry {
@@ -71,6 +89,11 @@ class MapRegistry {
   struct Options {
     size_t cache_bytes = size_t{512} << 20;
     const MapStore* store = nullptr;  // Not owned; may be null (memory only).
+    // Called (never under the registry's lock) for every version made or
+    // expired and every map deleted through this registry. May be empty.
+    std::function<void(const MapEvent&)> on_event;
+    // The wall clock for expiries (tests pin it); empty: absl::Now().
+    std::function<absl::Time()> now;
   };
   struct Registration {
     MapSummary summary;
@@ -99,6 +122,18 @@ class MapRegistry {
   std::vector<MapSummary> List();
   // NOT_FOUND when neither this server nor the store had it.
   absl::Status Delete(absl::string_view id);
+
+  // A new version of map `id`: `edit` applied to its canonical form
+  // (core/planning/map_edit.h), prepared with its options, written to the
+  // store, then indexed. Its id is the content hash, so an edit giving back a
+  // map already held answers that map (already_registered). `ttl` > 0: the
+  // version expires then. NOT_FOUND for unknown or expired ids;
+  // INVALID_ARGUMENT / RESOURCE_EXHAUSTED for edits ApplyMapEdit refuses.
+  absl::StatusOr<Registration> Update(absl::string_view id, const MapEdit& edit,
+                                      absl::Duration ttl = absl::ZeroDuration());
+  // Forgets every version whose expiry has passed (index and store) and
+  // reports each through on_event. Returns how many expired.
+  size_t ExpireDue();
 
   // The prepared map for planning with `robot_radius` (nullopt: the radius the
   // map was registered with), preparing it when not cached. `wait` bounds
@@ -138,6 +173,7 @@ class MapRegistry {
     MapOptions options;
     std::shared_ptr<const Map> map;
     PrepareStats stats;
+    MapVersion version;
     absl::flat_hash_map<uint64_t, Slot> slots;
   };
 
@@ -146,7 +182,14 @@ class MapRegistry {
 
   absl::StatusOr<std::shared_ptr<Entry>> FindOrLoad(absl::string_view id,
                                                     const StopCondition& wait);
-  absl::StatusOr<MapSummary> DoRegister(const CanonicalMap& map, bool* already);
+  absl::StatusOr<Registration> RegisterVersion(const CanonicalMap& map, const MapVersion& version);
+  absl::StatusOr<MapSummary> DoRegister(const CanonicalMap& map, const MapVersion& version,
+                                        bool* already);
+  absl::Time Now() const { return options_.now ? options_.now() : absl::Now(); }
+  // Erases `entry` when it expired by `now`; true when it did (the event is
+  // appended to `events`, the store file removed).
+  bool ExpireIfDue(const std::shared_ptr<Entry>& entry, std::vector<MapEvent>* events);
+  void Emit(const std::vector<MapEvent>& events) const;
   std::shared_ptr<Entry> EntryFromStored(StoredMap stored);
   // Inserts `entry` unless the id is indexed; returns the indexed one.
   std::shared_ptr<Entry> IndexLocked(std::shared_ptr<Entry> entry)
@@ -174,6 +217,9 @@ class MapRegistry {
   void CountPreparationLocked(const PrepareStats& s) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   uint64_t preparation_failures_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t store_loads_ ABSL_GUARDED_BY(mu_) = 0;
+  uint64_t updates_ ABSL_GUARDED_BY(mu_) = 0;
+  double update_seconds_ ABSL_GUARDED_BY(mu_) = 0;
+  uint64_t expirations_ ABSL_GUARDED_BY(mu_) = 0;
 };
 
 }  // namespace dpnav::server

@@ -27,7 +27,12 @@ constexpr uint32_t kFileVersion = 1;
 // kFlagExtended: the payload ends with the source kind and the preparation's
 // parts (PrepareStats' *_ms and corner_graph_bytes).
 constexpr uint32_t kFlagExtended = 1;
-constexpr uint32_t kKnownFlags = kFlagExtended;
+// kFlagVersion: after the extension, a live map's version (MapVersion:
+// parent and base ids, number, expiry, the boxes blocked and cleared).
+constexpr uint32_t kFlagVersion = 2;
+constexpr uint32_t kKnownFlags = kFlagExtended | kFlagVersion;
+// Boxes a version file may hold (kMaxEditBoxes, with room to spare).
+constexpr uint32_t kMaxStoredBoxes = 1u << 16;
 constexpr absl::string_view kSuffix = ".dpmap";
 // Largest store file read (a maximal grid is well below this).
 constexpr uint64_t kMaxFileBytes = uint64_t{1} << 30;
@@ -91,6 +96,47 @@ bool GetExtension(ByteReader* r, uint8_t* source, PrepareStats* s) {
   return ok;
 }
 
+void PutBoxes(ByteWriter* w, const std::vector<Box>& boxes) {
+  w->U32(static_cast<uint32_t>(boxes.size()));
+  for (const Box& b : boxes) {
+    w->F64(b.min.x());
+    w->F64(b.min.y());
+    w->F64(b.max.x());
+    w->F64(b.max.y());
+  }
+}
+
+bool GetBoxes(ByteReader* r, std::vector<Box>* boxes) {
+  uint32_t n = 0;
+  if (!r->U32(&n) || n > kMaxStoredBoxes) return false;
+  boxes->resize(n);
+  for (Box& b : *boxes) {
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    if (!(r->F64(&x0) && r->F64(&y0) && r->F64(&x1) && r->F64(&y1))) return false;
+    b = Box{Vec2(x0, y0), Vec2(x1, y1)};
+  }
+  return true;
+}
+
+void PutVersion(ByteWriter* w, const MapVersion& v) {
+  w->Bytes(v.parent_id);
+  w->Bytes(v.base_id);
+  w->U32(v.number);
+  w->U64(static_cast<uint64_t>(v.expires_unix_ms));
+  PutBoxes(w, v.changes.block);
+  PutBoxes(w, v.changes.clear);
+}
+
+bool GetVersion(ByteReader* r, MapVersion* v) {
+  uint64_t expires = 0;
+  const bool ok = r->Bytes(&v->parent_id) && r->Bytes(&v->base_id) && r->U32(&v->number) &&
+                  r->U64(&expires) && GetBoxes(r, &v->changes.block) &&
+                  GetBoxes(r, &v->changes.clear);
+  v->expires_unix_ms = static_cast<int64_t>(expires);
+  return ok && v->number > 0 && IsWellFormedMapId(v->parent_id) && IsWellFormedMapId(v->base_id) &&
+         v->expires_unix_ms >= 0;
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<MapStore>> MapStore::Open(const std::string& dir) {
@@ -138,10 +184,12 @@ std::string MapStore::EncodeFile(const StoredMap& m) {
   p.F64(m.stats.skeleton_ms);
   p.F64(m.stats.corner_graph_ms);
   p.U64(m.stats.corner_graph_bytes);
+  const bool versioned = m.version.is_version();
+  if (versioned) PutVersion(&p, m.version);
   ByteWriter f;
   f.Raw(kFileMagic);
   f.U32(kFileVersion);
-  f.U32(kFlagExtended);
+  f.U32(kFlagExtended | (versioned ? kFlagVersion : 0));
   f.U64(p.data().size());
   f.Raw(Sha256(p.data()));
   f.Raw(p.data());
@@ -181,7 +229,8 @@ absl::StatusOr<StoredMap> MapStore::DecodeFile(absl::string_view bytes) {
   if (!(r.Bytes(&m.id) && r.Bytes(&name) && r.F64(&m.options.robot_radius) &&
         r.F64(&m.options.raster_resolution) && r.U8(&unknown_is_free) && GetStats(&r, &m.stats) &&
         r.U64(&registered) && r.Bytes(&canonical) &&
-        ((flags & kFlagExtended) == 0 || GetExtension(&r, &source, &m.stats)) && r.done())) {
+        ((flags & kFlagExtended) == 0 || GetExtension(&r, &source, &m.stats)) &&
+        ((flags & kFlagVersion) == 0 || GetVersion(&r, &m.version)) && r.done())) {
     return absl::DataLossError("malformed payload");
   }
   m.options.unknown_is_free = unknown_is_free != 0;

@@ -2,7 +2,8 @@
 // DIR/<map id>.dpmap holding a header (magic, version, flags, payload
 // length, SHA-256 of the payload) and the payload (id, name, options,
 // preparation figures, registration time, canonical map bytes and, with
-// flag 1, the map's source kind and preparation parts). A file is written to a temporary name,
+// flag 1, the map's source kind and preparation parts; with flag 2, a live
+// map's version: parent, base, number, expiry and changes). A file is written to a temporary name,
 // fsynced, renamed into place and the directory fsynced, so a map whose
 // RegisterMap returned OK survives kill -9 and power loss, and readers never
 // see a half-written file under its final name. Every byte of a file is
@@ -26,6 +27,7 @@
 #include "core/planning/map.h"
 #include "core/planning/prepared_map.h"
 #include "server/map_codec.h"
+#include "server/map_version.h"
 
 namespace dpnav::server {
 
@@ -36,6 +38,7 @@ struct StoredMap {
   std::shared_ptr<const Map> map;  // Canonical, not inflated; name inside.
   PrepareStats stats;              // Figures from the registering server.
   int64_t registered_unix_ms = 0;
+  MapVersion version;  // A live map's version (flag 2); number 0 otherwise.
 };
 
 class MapStore {

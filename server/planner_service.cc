@@ -10,6 +10,8 @@
 #include "core/planning/planner.h"
 #include "google/protobuf/arena.h"
 #include "grpcpp/support/message_allocator.h"
+#include "server/map_updates.h"
+#include "server/map_watch.h"
 #include "server/render_handler.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
@@ -181,6 +183,7 @@ void ToProtoInfo(const MapSummary& s, v1::MapInfo* info) {
   parts->set_corner_graph_ms(s.stats.corner_graph_ms);
   parts->set_corner_graph_bytes(s.stats.corner_graph_bytes);
   info->set_cached(s.cached);
+  ToProtoVersion(s.version, info);
 }
 
 PlannerService::PlannerService(Deps deps)
@@ -592,6 +595,48 @@ grpc::ServerUnaryReactor* PlannerService::DeleteMap(grpc::CallbackServerContext*
     call->Reply(ToGrpcStatus(deleted));
   });
   return call;
+}
+
+// ------------------------------------------------------------- live maps
+
+grpc::ServerUnaryReactor* PlannerService::UpdateMap(grpc::CallbackServerContext* ctx,
+                                                    const v1::UpdateMapRequest* request,
+                                                    v1::UpdateMapResponse* response) {
+  auto* call = new Call(this, "UpdateMap", ctx);
+  grpc::Status s = Admit(*ctx, /*mutating=*/true);
+  if (s.ok()) s = ToGrpcStatus(CheckUpdateMap(*request));
+  if (!s.ok()) {
+    call->Reply(s);
+    return call;
+  }
+  Enqueue(deps_.admin_pool, call, [this, call, request, response] {
+    auto updated =
+        deps_.registry->Update(request->map_id(), EditFromProto(*request), TtlFromProto(*request));
+    if (!updated.ok()) return call->Reply(ToGrpcStatus(updated.status()));
+    const MapSummary& m = updated->summary;
+    if (updated->already_registered) {
+      spdlog::info("update of {} gives map {}, already registered", request->map_id(), m.id);
+    } else {
+      spdlog::info("map {} version {} of {}: prepared in {:.1f} ms", m.id, m.version.number,
+                   m.version.parent_id, m.stats.prepare_ms);
+    }
+    response->set_map_id(m.id);
+    response->set_already_registered(updated->already_registered);
+    ToProtoInfo(m, response->mutable_info());
+    call->Reply(grpc::Status::OK);
+  });
+  return call;
+}
+
+grpc::ServerWriteReactor<v1::WatchMapEvent>* PlannerService::WatchMap(
+    grpc::CallbackServerContext* ctx, const v1::WatchMapRequest* request) {
+  grpc::Status s = Admit(*ctx, /*mutating=*/false);
+  if (s.ok()) s = ToGrpcStatus(CheckMapId(request->map_id()));
+  if (s.ok() && deps_.watch == nullptr) {
+    s = grpc::Status(grpc::StatusCode::UNIMPLEMENTED, "this server does not watch maps");
+  }
+  deps_.metrics->RecordRpc("WatchMap", GrpcCodeName(s.error_code()), 0);
+  return NewWatchReactor(deps_.watch, request->map_id(), s);
 }
 
 }  // namespace dpnav::server

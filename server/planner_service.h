@@ -32,6 +32,8 @@
 
 namespace dpnav::server {
 
+class MapWatchHub;
+
 struct ServiceLimits {
   int max_batch = 1000;             // PlanPaths queries per call.
   size_t max_path_points = 100000;  // ValidatePath points per call.
@@ -48,6 +50,7 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
     WorkerPool* admin_pool = nullptr;
     Metrics* metrics = nullptr;
     RequestRecorder* recorder = nullptr;  // Null: not recording.
+    MapWatchHub* watch = nullptr;         // Null: WatchMap is UNIMPLEMENTED.
     std::string auth_token;               // Empty: no token needed.
     bool auth_all_rpcs = false;           // Token on every RPC, not only mutating ones.
     std::string server_id;
@@ -92,6 +95,14 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
   grpc::ServerUnaryReactor* RenderPath(grpc::CallbackServerContext* ctx,
                                        const v1::RenderPathRequest* request,
                                        v1::RenderPathResponse* response) override;
+  // On the admin pool: the edit applied, the version prepared and stored
+  // (MapRegistry::Update).
+  grpc::ServerUnaryReactor* UpdateMap(grpc::CallbackServerContext* ctx,
+                                      const v1::UpdateMapRequest* request,
+                                      v1::UpdateMapResponse* response) override;
+  // A stream fed by deps_.watch (server/map_watch.h); never blocks.
+  grpc::ServerWriteReactor<v1::WatchMapEvent>* WatchMap(
+      grpc::CallbackServerContext* ctx, const v1::WatchMapRequest* request) override;
 
  private:
   class Call;

@@ -110,8 +110,14 @@ absl::Status Server::Listen() {
     if (!recorder.ok()) return recorder.status();
     recorder_ = *std::move(recorder);
   }
-  registry_ =
-      std::make_unique<MapRegistry>(MapRegistry::Options{options_.cache_bytes, store_.get()});
+  MapWatchHub::Options watch_options;
+  watch_options.poll_interval = options_.watch_poll_interval;
+  watch_ = std::make_unique<MapWatchHub>(watch_options);
+  MapRegistry::Options registry_options;
+  registry_options.cache_bytes = options_.cache_bytes;
+  registry_options.store = store_.get();
+  registry_options.on_event = [hub = watch_.get()](const MapEvent& e) { hub->Publish(e); };
+  registry_ = std::make_unique<MapRegistry>(std::move(registry_options));
   const int workers = options_.workers > 0
                           ? options_.workers
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -125,6 +131,7 @@ absl::Status Server::Listen() {
   deps.admin_pool = admin_pool_.get();
   deps.metrics = &metrics_;
   deps.recorder = recorder_.get();
+  deps.watch = watch_.get();
   deps.auth_token = options_.auth_token;
   deps.auth_all_rpcs = options_.auth_all_rpcs;
   deps.limits.max_batch = options_.max_batch;
@@ -189,6 +196,7 @@ absl::Status Server::LoadStore() {
     absl::MutexLock lock(&mu_);
     if (shutting_down_) return absl::UnavailableError("shutting down");
   }
+  watch_->StartPolling(registry_.get());
   SetServing(true);
   return absl::OkStatus();
 }
@@ -246,6 +254,7 @@ void Server::Shutdown() {
       registry_->Stop();  // Preparations in progress stop too.
     }
     grpc_server_->Shutdown(absl::ToChronoTime(absl::Now()));
+    if (watch_) watch_->StopPolling();
     const absl::Time t1 = absl::Now();
     plan_pool_->Shutdown();
     admin_pool_->Shutdown();

@@ -26,6 +26,7 @@
 #include "core/planning/map.h"
 #include "server/map_registry.h"
 #include "server/map_store.h"
+#include "server/map_watch.h"
 #include "server/metrics.h"
 #include "server/metrics_http.h"
 #include "server/planner_service.h"
@@ -68,6 +69,9 @@ struct ServerOptions {
   std::string tls_cert;
   std::string tls_key;
   std::string tls_client_ca;
+  // WatchMap: how often the shared store is polled for versions made and
+  // maps removed through other replicas, and for expiries.
+  absl::Duration watch_poll_interval = absl::Milliseconds(200);
 };
 
 class Server {
@@ -93,6 +97,7 @@ class Server {
   const ServerOptions& options() const { return options_; }
 
   MapRegistry& registry() { return *registry_; }
+  MapWatchHub& watch() { return *watch_; }
   WorkerPool& plan_pool() { return *plan_pool_; }
   WorkerPool& admin_pool() { return *admin_pool_; }
   Metrics& metrics() { return metrics_; }
@@ -105,6 +110,7 @@ class Server {
   const ServerOptions options_;
   Metrics metrics_;
   std::unique_ptr<MapStore> store_;
+  std::unique_ptr<MapWatchHub> watch_;  // Before registry_: the registry reports to it.
   std::unique_ptr<MapRegistry> registry_;
   std::unique_ptr<WorkerPool> plan_pool_;
   std::unique_ptr<WorkerPool> admin_pool_;

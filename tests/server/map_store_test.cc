@@ -99,7 +99,9 @@ TEST(MapStore, DetectsTornAndCorruptFiles) {
 
 // The header's flags word (bytes 12..15, little-endian) lies outside the
 // checksum: a file with a flag no writer sets is refused, and so is one whose
-// source-kind flag was cleared (its payload no longer parses).
+// source-kind flag was cleared (its payload no longer parses). The version
+// flag (bit 1) is known, so setting it on a plain map's file makes the payload
+// fail to parse instead.
 TEST(MapStore, RefusesUnknownHeaderFlags) {
   const StoredMap a = Stored(GridMap());
   const std::string bytes = MapStore::EncodeFile(a);
@@ -110,11 +112,44 @@ TEST(MapStore, RefusesUnknownHeaderFlags) {
     bad[12 + bit / 8] ^= static_cast<char>(1 << (bit % 8));
     const absl::Status s = MapStore::DecodeFile(bad).status();
     EXPECT_EQ(s.code(), absl::StatusCode::kDataLoss) << bit;
+    if (bit == 1) continue;
     EXPECT_THAT(std::string(s.message()), ::testing::HasSubstr("flags")) << bit;
   }
   std::string cleared = bytes;
   cleared[12] = 0;
   EXPECT_EQ(MapStore::DecodeFile(cleared).status().code(), absl::StatusCode::kDataLoss);
+}
+
+// A live map's version (parent, base, number, expiry, changes) survives the
+// store, and every byte of its file is covered (flipping any one is refused).
+TEST(MapStore, KeepsALiveMapsVersion) {
+  StoredMap a = Stored(RectWorldMap());
+  a.version.parent_id = "m_0123456789abcdef0123456789abcdef";
+  a.version.base_id = "m_fedcba9876543210fedcba9876543210";
+  a.version.number = 3;
+  a.version.expires_unix_ms = 1234567890123;
+  a.version.changes.block = {Box{Vec2(1, 2), Vec2(3, 4)}};
+  a.version.changes.clear = {Box{Vec2(5, 6), Vec2(7, 8)}, Box{Vec2(0, 0), Vec2(1, 1)}};
+  const std::string bytes = MapStore::EncodeFile(a);
+  auto back = MapStore::DecodeFile(bytes);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->version.parent_id, a.version.parent_id);
+  EXPECT_EQ(back->version.base_id, a.version.base_id);
+  EXPECT_EQ(back->version.number, 3u);
+  EXPECT_EQ(back->version.expires_unix_ms, 1234567890123);
+  ASSERT_EQ(back->version.changes.block.size(), 1u);
+  EXPECT_EQ(back->version.changes.block[0].max, Vec2(3, 4));
+  ASSERT_EQ(back->version.changes.clear.size(), 2u);
+  EXPECT_EQ(back->version.changes.clear[0].min, Vec2(5, 6));
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    std::string bad = bytes;
+    bad[i] ^= 0x10;
+    EXPECT_FALSE(MapStore::DecodeFile(bad).ok()) << "byte " << i;
+  }
+  // A plain map reads back as version 0.
+  auto plain = MapStore::DecodeFile(MapStore::EncodeFile(Stored(GridMap())));
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(plain->version.is_version());
 }
 
 // The source kind (MovingAI, ROS, ...) survives the store; files written

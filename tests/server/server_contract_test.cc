@@ -217,6 +217,32 @@ std::vector<std::pair<std::string, grpc::StatusCode>> CallEveryRpc(v1::PathPlann
     codes.emplace_back("RenderPath", stub.RenderPath(ctx().get(), req, &resp).error_code());
   }
   {
+    v1::UpdateMapRequest req;
+    req.set_map_id(map_id);
+    v1::Rectangle* box = req.add_block();
+    box->set_min_x(1);
+    box->set_min_y(1);
+    box->set_max_x(2);
+    box->set_max_y(2);
+    v1::UpdateMapResponse resp;
+    codes.emplace_back("UpdateMap", stub.UpdateMap(ctx().get(), req, &resp).error_code());
+  }
+  {
+    // A stream: OK once its first event (KIND_WATCHING) arrives.
+    v1::WatchMapRequest req;
+    req.set_map_id(map_id);
+    auto c = ctx();
+    auto reader = stub.WatchMap(c.get(), req);
+    v1::WatchMapEvent event;
+    if (reader->Read(&event)) {
+      codes.emplace_back("WatchMap", C::OK);
+      c->TryCancel();
+      (void)reader->Finish();
+    } else {
+      codes.emplace_back("WatchMap", reader->Finish().error_code());
+    }
+  }
+  {
     v1::DeleteMapRequest req;
     req.set_map_id(map_id);
     v1::DeleteMapResponse resp;
@@ -241,7 +267,7 @@ TEST(ServerContract, AuthTokenCanGuardEveryRpc) {
   }
   for (const std::string token : {"", "wrong"}) {
     const auto codes = CallEveryRpc(*stub, registered.map_id(), token);
-    ASSERT_EQ(codes.size(), 9u);
+    ASSERT_EQ(codes.size(), 11u);
     for (const auto& [rpc, code] : codes) {
       EXPECT_EQ(code, C::UNAUTHENTICATED) << rpc << " with token '" << token << "'";
     }
@@ -267,7 +293,7 @@ TEST(ServerContract, WithoutAuthAllRpcsOnlyMutatingRpcsNeedTheToken) {
     ASSERT_TRUE(stub->RegisterMap(ctx.get(), reg, &registered).ok());
   }
   for (const auto& [rpc, code] : CallEveryRpc(*stub, registered.map_id(), "")) {
-    const bool mutating = rpc == "RegisterMap" || rpc == "DeleteMap";
+    const bool mutating = rpc == "RegisterMap" || rpc == "DeleteMap" || rpc == "UpdateMap";
     EXPECT_EQ(code, mutating ? C::UNAUTHENTICATED : C::OK) << rpc;
   }
 }
