@@ -68,6 +68,61 @@ int BucketOf(double v, double step, int n) {
 // through it (it would scrape both boxes anyway).
 constexpr double kOnSegmentRel = 1e-14;
 
+// The line of a box edge: x_across = c, running along `along` over [lo, hi].
+struct EdgeLine {
+  int across, along;
+  double c, lo, hi;
+};
+
+// Merges the closed intervals *intervals (sorted here) that overlap or touch;
+// each merged run's open interior, within the edge's open extent, is a seam.
+void AppendSeams(const EdgeLine& edge, std::vector<std::pair<double, double>>* intervals,
+                 std::vector<Box>* seams) {
+  std::vector<std::pair<double, double>>& cover = *intervals;
+  std::sort(cover.begin(), cover.end());
+  size_t r = 0;
+  while (r < cover.size()) {
+    double run_lo = cover[r].first, run_hi = cover[r].second;
+    for (++r; r < cover.size() && cover[r].first <= run_hi; ++r) {
+      run_hi = std::max(run_hi, cover[r].second);
+    }
+    const double s_lo = std::max(run_lo, edge.lo), s_hi = std::min(run_hi, edge.hi);
+    if (s_lo >= s_hi) continue;
+    Box seam;
+    seam.min[edge.across] = seam.max[edge.across] = edge.c;
+    seam.min[edge.along] = s_lo;
+    seam.max[edge.along] = s_hi;
+    seams->push_back(seam);
+  }
+}
+
+void DropDuplicateBoxes(std::vector<Box>* boxes) {
+  auto less = [](const Box& x, const Box& y) {
+    return std::tie(x.min.x(), x.min.y(), x.max.x(), x.max.y()) <
+           std::tie(y.min.x(), y.min.y(), y.max.x(), y.max.y());
+  };
+  auto same = [](const Box& x, const Box& y) { return x.min == y.min && x.max == y.max; };
+  std::sort(boxes->begin(), boxes->end(), less);
+  boxes->erase(std::unique(boxes->begin(), boxes->end(), same), boxes->end());
+}
+
+// The boxes' corners that lie in the map, sorted, each once.
+std::vector<Vec2> BoxCornersInMap(const std::vector<Box>& boxes, const Box& map_bounds) {
+  std::vector<Vec2> corners;
+  corners.reserve(boxes.size() * 4);
+  for (const Box& b : boxes) {
+    for (const Vec2& c : {b.min, Vec2(b.max.x(), b.min.y()), b.max, Vec2(b.min.x(), b.max.y())}) {
+      if (map_bounds.ContainsClosed(c)) corners.push_back(c);
+    }
+  }
+  auto vless = [](const Vec2& x, const Vec2& y) {
+    return x.x() < y.x() || (x.x() == y.x() && x.y() < y.y());
+  };
+  std::sort(corners.begin(), corners.end(), vless);
+  corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+  return corners;
+}
+
 }  // namespace
 
 RectCollisionChecker::RectCollisionChecker(const RectWorld& world)
@@ -166,48 +221,15 @@ void RectCollisionChecker::FindSeamsAndCorners() {
           });
         }
         if (cover.empty()) continue;
-        std::sort(cover.begin(), cover.end());
-        // Merge closed intervals that overlap or touch; each merged run's
-        // open interior, within the edge's open extent, is a seam.
-        size_t r = 0;
-        while (r < cover.size()) {
-          double run_lo = cover[r].first, run_hi = cover[r].second;
-          for (++r; r < cover.size() && cover[r].first <= run_hi; ++r) {
-            run_hi = std::max(run_hi, cover[r].second);
-          }
-          const double s_lo = std::max(run_lo, lo), s_hi = std::min(run_hi, hi);
-          if (s_lo >= s_hi) continue;
-          Box seam;
-          seam.min[across] = seam.max[across] = c;
-          seam.min[along] = s_lo;
-          seam.max[along] = s_hi;
-          seams_.push_back(seam);
-        }
+        AppendSeams(EdgeLine{across, along, c, lo, hi}, &cover, &seams_);
       }
     }
   }
   // Duplicates (both boxes of a shared edge report it) and overlaps are
   // harmless for the tests; drop the exact duplicates to keep the index small.
-  auto less = [](const Box& x, const Box& y) {
-    return std::tie(x.min.x(), x.min.y(), x.max.x(), x.max.y()) <
-           std::tie(y.min.x(), y.min.y(), y.max.x(), y.max.y());
-  };
-  auto same = [](const Box& x, const Box& y) { return x.min == y.min && x.max == y.max; };
-  std::sort(seams_.begin(), seams_.end(), less);
-  seams_.erase(std::unique(seams_.begin(), seams_.end(), same), seams_.end());
+  DropDuplicateBoxes(&seams_);
 
-  std::vector<Vec2> corners;
-  corners.reserve(obstacles_.size() * 4);
-  for (const Box& b : obstacles_) {
-    for (const Vec2& c : {b.min, Vec2(b.max.x(), b.min.y()), b.max, Vec2(b.min.x(), b.max.y())}) {
-      if (bounds().ContainsClosed(c)) corners.push_back(c);
-    }
-  }
-  auto vless = [](const Vec2& x, const Vec2& y) {
-    return x.x() < y.x() || (x.x() == y.x() && x.y() < y.y());
-  };
-  std::sort(corners.begin(), corners.end(), vless);
-  corners.erase(std::unique(corners.begin(), corners.end()), corners.end());
+  const std::vector<Vec2> corners = BoxCornersInMap(obstacles_, bounds());
   const Box& in = bounds();
   const Box outside[4] = {
       Box{Vec2(-INFINITY, -INFINITY), Vec2(in.min.x(), INFINITY)},

@@ -243,141 +243,30 @@ class Thinner {
   // neighbourhood and not marked).
   bool RunZhangSuen(ThinningStats* stats, const StopCondition& stop) {
     const int H = img_.height(), NW = img_.words();
-    const size_t S = img_.stride();
-    uint64_t* bits = img_.data();
-    const size_t nwords = S * (static_cast<size_t>(H) + 2);
+    const size_t nwords = img_.stride() * (static_cast<size_t>(H) + 2);
     // Candidates (pixels next to a deletion) for the next two sub-iterations;
     // a deletion in sub-iteration s adds to both; slot s & 1 is read (and
-    // cleared) by sub-iteration s. Per row: any candidate in it.
+    // cleared) by sub-iteration s.
     std::vector<uint64_t> cand[2] = {std::vector<uint64_t>(nwords, 0),
                                      std::vector<uint64_t>(nwords, 0)};
     // Per row, bit g: words [g G, (g + 1) G) may hold candidates.
-    const int G = (NW + 63) / 64;
+    group_words_ = (NW + 63) / 64;
     std::vector<uint64_t> row_cand[2] = {std::vector<uint64_t>(H + 2, 0),
                                          std::vector<uint64_t>(H + 2, 0)};
-    std::vector<std::pair<size_t, uint64_t>> marks;
     uint64_t del_prev = 0;
     int sub = 0;
     while (true) {
       ++sub;
       if (sub > 1 && stop.ShouldStop()) return false;
-      const bool first = (sub & 1) == 1;
-      const bool all = sub <= 2;
-      uint64_t* cs = cand[sub & 1].data();
-      uint64_t* rs = row_cand[sub & 1].data();
-      uint64_t* cn = cand[(sub + 1) & 1].data();
-      uint64_t* rn = row_cand[(sub + 1) & 1].data();
-      // Phase 1: marks on the image as it is now, in raster order. A word
-      // with few candidates is evaluated pixel by pixel.
-      marks.clear();
-      uint64_t visited = 0;
-      auto eval_word = [&](size_t idx) {
-        uint64_t cand_w = ~uint64_t{0};
-        if (!all) {
-          cand_w = cs[idx];
-          if (cand_w == 0) return;
-          cs[idx] = 0;
-        }
-        const uint64_t x = bits[idx];
-        const uint64_t c = x & cand_w;
-        if (c == 0) return;
-        uint64_t m = 0;
-        if (!all && AtMost(c, kScalarLimit)) {
-          const uint8_t bit = first ? kZs1 : kZs2;
-          for (uint64_t q = c; q != 0; q &= q - 1) {
-            const int b = std::countr_zero(q);
-            ++visited;
-            if (tables_.lut[PixelRing(idx, b)] & bit) m |= uint64_t{1} << b;
-          }
-        } else {
-          const uint64_t* mid = bits + idx;
-          Ring r;
-          MakeRing(mid - S, mid, mid + S, WestOf(mid[0], mid[-1]), idx, &r);
-          visited += PopCount(x);
-          m = x & ZsMarked(r, first);
-        }
-        if (m != 0) marks.push_back({idx, m});
-      };
-      for (int j = 0; j < H; ++j) {
-        const size_t row = img_.Index(j, 0);
-        if (all) {
-          for (int w = 0; w < NW; ++w) eval_word(row + w);
-          continue;
-        }
-        uint64_t groups = rs[j + 1];
-        rs[j + 1] = 0;
-        for (; groups != 0; groups &= groups - 1) {
-          const int g = std::countr_zero(groups);
-          const int w1 = std::min(NW, (g + 1) * G);
-          for (int w = g * G; w < w1; ++w) eval_word(row + w);
-        }
-      }
-      if (!all) {  // Candidates on the pad rows / words are never read.
-        rs[0] = rs[H + 1] = 0;
-      }
+      const SubIteration it{(sub & 1) == 1,
+                            sub <= 2,
+                            cand[sub & 1].data(),
+                            row_cand[sub & 1].data(),
+                            cand[(sub + 1) & 1].data(),
+                            row_cand[(sub + 1) & 1].data()};
+      const uint64_t visited = MarkPhase(it);
       stats->pixels_visited += visited;
-      // Phase 2: delete in raster order. Rows above are final; within a word
-      // a pixel's west neighbour may just have been deleted: D(i) = M(i) and
-      // (simple with W removed if D(i-1), else simple with W as it was).
-      uint64_t deleted = 0;
-      for (const auto& [idx, m] : marks) {
-        uint64_t* mid = bits + idx;
-        const uint64_t x0 = mid[0];
-        uint64_t d = 0;
-        if (AtMost(m, kScalarLimit)) {
-          // One by one on the current image.
-          for (uint64_t q = m; q != 0; q &= q - 1) {
-            const int b = std::countr_zero(q);
-            if (tables_.lut[PixelRing(idx, b)] & kSimple) {
-              d |= uint64_t{1} << b;
-              mid[0] &= ~(uint64_t{1} << b);
-            }
-          }
-        } else {
-          const uint64_t west = WestOf(x0, mid[-1]);
-          Ring keep, gone;
-          MakeRing(mid - S, mid, mid + S, west, idx, &keep);
-          gone = keep;
-          gone.b[6] = west & 1;  // Bit 0's west neighbour is final already.
-          const uint64_t s_keep = Simple(keep), s_gone = Simple(gone);
-          d = m & s_keep;
-          if ((m & (s_keep ^ s_gone)) != 0) {
-            while (true) {
-              const uint64_t prev = d << 1;
-              const uint64_t nd = m & ((prev & s_gone) | (~prev & s_keep));
-              if (nd == d) break;
-              d = nd;
-            }
-          }
-          mid[0] = x0 & ~d;
-        }
-        if (d == 0) continue;
-        deleted += PopCount(d);
-        // The 3 x 3 neighbourhoods of the deleted pixels are candidates in
-        // the next two sub-iterations.
-        const uint64_t dil = d | d << 1 | d >> 1;
-        const size_t row = idx / S;
-        for (size_t k = idx - S; k <= idx + S; k += S) {
-          cs[k] |= dil;
-          cn[k] |= dil;
-          if (d & 1) {
-            cs[k - 1] |= uint64_t{1} << 63;
-            cn[k - 1] |= uint64_t{1} << 63;
-          }
-          if (d >> 63) {
-            cs[k + 1] |= 1;
-            cn[k + 1] |= 1;
-          }
-        }
-        const int w = static_cast<int>(idx - row * S) - 1;
-        uint64_t gbits = uint64_t{1} << (w / G);
-        if ((d & 1) && w > 0) gbits |= uint64_t{1} << ((w - 1) / G);
-        if ((d >> 63) && w + 1 < NW) gbits |= uint64_t{1} << ((w + 1) / G);
-        for (size_t r = row - 1; r <= row + 1; ++r) {
-          rs[r] |= gbits;
-          rn[r] |= gbits;
-        }
-      }
+      const uint64_t deleted = DeletePhase(it);
       stats->pixels_deleted += deleted;
       const bool image_empty = sub == 1 && visited == 0;
       if (image_empty || (sub >= 2 && deleted == 0 && del_prev == 0)) break;
@@ -476,11 +365,166 @@ class Thinner {
   }
 
  private:
+  // One Zhang-Suen sub-iteration: which of the two passes, whether every
+  // word is evaluated (the first two) or only candidates, and the candidate
+  // words and rows it reads (cs, rs) and those of the next one (cn, rn).
+  struct SubIteration {
+    bool first;
+    bool all;
+    uint64_t* cs;
+    uint64_t* rs;
+    uint64_t* cn;
+    uint64_t* rn;
+  };
+
+  // Phase 1: marks (into marks_) on the image as it is now, in raster
+  // order. Returns the pixels evaluated.
+  uint64_t MarkPhase(const SubIteration& it) {
+    const int H = img_.height(), NW = img_.words(), G = group_words_;
+    marks_.clear();
+    uint64_t visited = 0;
+    for (int j = 0; j < H; ++j) {
+      const size_t row = img_.Index(j, 0);
+      if (it.all) {
+        for (int w = 0; w < NW; ++w) MarkWord(it, row + w, &visited);
+        continue;
+      }
+      uint64_t groups = it.rs[j + 1];
+      it.rs[j + 1] = 0;
+      for (; groups != 0; groups &= groups - 1) {
+        const int g = std::countr_zero(groups);
+        const int w1 = std::min(NW, (g + 1) * G);
+        for (int w = g * G; w < w1; ++w) MarkWord(it, row + w, &visited);
+      }
+    }
+    if (!it.all) {  // Candidates on the pad rows / words are never read.
+      it.rs[0] = it.rs[H + 1] = 0;
+    }
+    return visited;
+  }
+
+  // The marks of word idx; a word with few candidates is evaluated pixel by
+  // pixel.
+  void MarkWord(const SubIteration& it, size_t idx, uint64_t* visited) {
+    const size_t S = img_.stride();
+    const uint64_t* bits = img_.data();
+    uint64_t cand_w = ~uint64_t{0};
+    if (!it.all) {
+      cand_w = it.cs[idx];
+      if (cand_w == 0) return;
+      it.cs[idx] = 0;
+    }
+    const uint64_t x = bits[idx];
+    const uint64_t c = x & cand_w;
+    if (c == 0) return;
+    uint64_t m = 0;
+    if (!it.all && AtMost(c, kScalarLimit)) {
+      const uint8_t bit = it.first ? kZs1 : kZs2;
+      for (uint64_t q = c; q != 0; q &= q - 1) {
+        const int b = std::countr_zero(q);
+        ++*visited;
+        if (tables_.lut[PixelRing(idx, b)] & bit) m |= uint64_t{1} << b;
+      }
+    } else {
+      const uint64_t* mid = bits + idx;
+      Ring r;
+      MakeRing(mid - S, mid, mid + S, WestOf(mid[0], mid[-1]), idx, &r);
+      *visited += PopCount(x);
+      m = x & ZsMarked(r, it.first);
+    }
+    if (m != 0) marks_.push_back({idx, m});
+  }
+
+  // Phase 2: deletes the marked pixels in raster order and makes their
+  // neighbourhoods candidates. Returns the pixels deleted.
+  uint64_t DeletePhase(const SubIteration& it) {
+    uint64_t deleted = 0;
+    for (const auto& [idx, m] : marks_) {
+      const uint64_t d = DeleteInWord(idx, m);
+      if (d == 0) continue;
+      deleted += PopCount(d);
+      AddCandidates(it, idx, d);
+    }
+    return deleted;
+  }
+
+  // Deletes the still-simple pixels among the marks m of word idx; returns
+  // them. Rows above are final; within a word a pixel's west neighbour may
+  // just have been deleted: D(i) = M(i) and (simple with W removed if
+  // D(i-1), else simple with W as it was).
+  uint64_t DeleteInWord(size_t idx, uint64_t m) {
+    const size_t S = img_.stride();
+    uint64_t* mid = img_.data() + idx;
+    const uint64_t x0 = mid[0];
+    uint64_t d = 0;
+    if (AtMost(m, kScalarLimit)) {
+      // One by one on the current image.
+      for (uint64_t q = m; q != 0; q &= q - 1) {
+        const int b = std::countr_zero(q);
+        if (tables_.lut[PixelRing(idx, b)] & kSimple) {
+          d |= uint64_t{1} << b;
+          mid[0] &= ~(uint64_t{1} << b);
+        }
+      }
+      return d;
+    }
+    const uint64_t west = WestOf(x0, mid[-1]);
+    Ring keep, gone;
+    MakeRing(mid - S, mid, mid + S, west, idx, &keep);
+    gone = keep;
+    gone.b[6] = west & 1;  // Bit 0's west neighbour is final already.
+    const uint64_t s_keep = Simple(keep), s_gone = Simple(gone);
+    d = m & s_keep;
+    if ((m & (s_keep ^ s_gone)) != 0) {
+      while (true) {
+        const uint64_t prev = d << 1;
+        const uint64_t nd = m & ((prev & s_gone) | (~prev & s_keep));
+        if (nd == d) break;
+        d = nd;
+      }
+    }
+    mid[0] = x0 & ~d;
+    return d;
+  }
+
+  // The 3 x 3 neighbourhoods of the pixels d deleted in word idx are
+  // candidates in the next two sub-iterations.
+  void AddCandidates(const SubIteration& it, size_t idx, uint64_t d) {
+    const size_t S = img_.stride();
+    const int NW = img_.words(), G = group_words_;
+    const uint64_t dil = d | d << 1 | d >> 1;
+    const size_t row = idx / S;
+    for (size_t k = idx - S; k <= idx + S; k += S) {
+      it.cs[k] |= dil;
+      it.cn[k] |= dil;
+      if (d & 1) {
+        it.cs[k - 1] |= uint64_t{1} << 63;
+        it.cn[k - 1] |= uint64_t{1} << 63;
+      }
+      if (d >> 63) {
+        it.cs[k + 1] |= 1;
+        it.cn[k + 1] |= 1;
+      }
+    }
+    const int w = static_cast<int>(idx - row * S) - 1;
+    uint64_t gbits = uint64_t{1} << (w / G);
+    if ((d & 1) && w > 0) gbits |= uint64_t{1} << ((w - 1) / G);
+    if ((d >> 63) && w + 1 < NW) gbits |= uint64_t{1} << ((w + 1) / G);
+    for (size_t r = row - 1; r <= row + 1; ++r) {
+      it.rs[r] |= gbits;
+      it.rn[r] |= gbits;
+    }
+  }
+
   BitImage img_;
   BitImage orig_;  // The input (pinch tests); only filled when pinch_.
   bool pinch_;
   const Tables& tables_;
   static constexpr int kScalarLimit = 4;  // Candidates per word done one by one.
+  // RunZhangSuen's state: the marks of the current sub-iteration (word,
+  // marked bits) and the words per candidate group of a row.
+  std::vector<std::pair<size_t, uint64_t>> marks_;
+  int group_words_ = 1;
 };
 
 }  // namespace
