@@ -129,6 +129,69 @@ absl::StatusOr<std::string> YamlImage(const YAML::Node& root) {
   return image;
 }
 
+// `origin: [x, y]` or `[x, y, yaw]` with yaw 0 (dpnav grids are
+// axis-aligned).
+absl::StatusOr<Vec2> YamlOrigin(const YAML::Node& root) {
+  const YAML::Node origin = root["origin"];
+  if (!origin) return absl::InvalidArgumentError("ROS YAML: missing key 'origin'");
+  if (!origin.IsSequence() || (origin.size() != 3 && origin.size() != 2)) {
+    return absl::InvalidArgumentError("ROS YAML: 'origin' must be [x, y, yaw]");
+  }
+  DPNAV_ASSIGN_OR_RETURN(double ox, YamlDouble(origin[0], "origin x"));
+  DPNAV_ASSIGN_OR_RETURN(double oy, YamlDouble(origin[1], "origin y"));
+  if (origin.size() == 3) {
+    DPNAV_ASSIGN_OR_RETURN(double yaw, YamlDouble(origin[2], "origin yaw"));
+    if (yaw != 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("ROS YAML: origin yaw ", yaw,
+                       " is not supported (dpnav grids are axis-aligned; "
+                       "rotate the start and goal instead)"));
+    }
+  }
+  return Vec2(ox, oy);
+}
+
+// `negate`: 0, 1, true or false.
+absl::StatusOr<bool> YamlNegate(const YAML::Node& n) {
+  bool negate = false;
+  bool ok = false;
+  try {
+    if (n.IsScalar()) {
+      int v = 0;
+      if (YAML::convert<int>::decode(n, v) && (v == 0 || v == 1)) {
+        negate = v == 1;
+        ok = true;
+      } else {
+        bool b = false;
+        if (YAML::convert<bool>::decode(n, b)) {
+          negate = b;
+          ok = true;
+        }
+      }
+    }
+  } catch (const YAML::Exception&) {
+    ok = false;
+  }
+  if (!ok) return absl::InvalidArgumentError("ROS YAML: 'negate' must be 0, 1, true or false");
+  return negate;
+}
+
+// `mode`: trinary, scale or raw.
+absl::StatusOr<RosMode> YamlMode(const YAML::Node& n) {
+  std::string mode;
+  try {
+    if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
+    mode = n.as<std::string>();
+  } catch (const YAML::Exception&) {
+    return absl::InvalidArgumentError("ROS YAML: 'mode' must be trinary, scale or raw");
+  }
+  if (mode == "trinary") return RosMode::kTrinary;
+  if (mode == "scale") return RosMode::kScale;
+  if (mode == "raw") return RosMode::kRaw;
+  return absl::InvalidArgumentError(
+      absl::StrCat("ROS YAML: unknown mode '", mode, "' (expected trinary, scale or raw)"));
+}
+
 absl::StatusOr<RosMeta> ParseRosYaml(absl::string_view yaml) {
   DPNAV_ASSIGN_OR_RETURN(YAML::Node root, LoadYaml(yaml));
   RosMeta m;
@@ -142,44 +205,10 @@ absl::StatusOr<RosMeta> ParseRosYaml(absl::string_view yaml) {
         absl::StrCat("ROS YAML: resolution must be > 0 (got ", m.resolution, ")"));
   }
 
-  const YAML::Node origin = root["origin"];
-  if (!origin) return absl::InvalidArgumentError("ROS YAML: missing key 'origin'");
-  if (!origin.IsSequence() || (origin.size() != 3 && origin.size() != 2)) {
-    return absl::InvalidArgumentError("ROS YAML: 'origin' must be [x, y, yaw]");
-  }
-  DPNAV_ASSIGN_OR_RETURN(double ox, YamlDouble(origin[0], "origin x"));
-  DPNAV_ASSIGN_OR_RETURN(double oy, YamlDouble(origin[1], "origin y"));
-  m.origin = Vec2(ox, oy);
-  if (origin.size() == 3) {
-    DPNAV_ASSIGN_OR_RETURN(double yaw, YamlDouble(origin[2], "origin yaw"));
-    if (yaw != 0) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("ROS YAML: origin yaw ", yaw,
-                       " is not supported (dpnav grids are axis-aligned; "
-                       "rotate the start and goal instead)"));
-    }
-  }
+  DPNAV_ASSIGN_OR_RETURN(m.origin, YamlOrigin(root));
 
   if (const YAML::Node n = root["negate"]) {
-    bool ok = false;
-    try {
-      if (n.IsScalar()) {
-        int v = 0;
-        if (YAML::convert<int>::decode(n, v) && (v == 0 || v == 1)) {
-          m.negate = v == 1;
-          ok = true;
-        } else {
-          bool b = false;
-          if (YAML::convert<bool>::decode(n, b)) {
-            m.negate = b;
-            ok = true;
-          }
-        }
-      }
-    } catch (const YAML::Exception&) {
-      ok = false;
-    }
-    if (!ok) return absl::InvalidArgumentError("ROS YAML: 'negate' must be 0, 1, true or false");
+    DPNAV_ASSIGN_OR_RETURN(m.negate, YamlNegate(n));
   }
   if (const YAML::Node n = root["occupied_thresh"]) {
     DPNAV_ASSIGN_OR_RETURN(m.occupied_thresh, YamlDouble(n, "occupied_thresh"));
@@ -193,23 +222,7 @@ absl::StatusOr<RosMeta> ParseRosYaml(absl::string_view yaml) {
                      m.free_thresh, ", occupied_thresh ", m.occupied_thresh, ")"));
   }
   if (const YAML::Node n = root["mode"]) {
-    std::string mode;
-    try {
-      if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-      mode = n.as<std::string>();
-    } catch (const YAML::Exception&) {
-      return absl::InvalidArgumentError("ROS YAML: 'mode' must be trinary, scale or raw");
-    }
-    if (mode == "trinary") {
-      m.mode = RosMode::kTrinary;
-    } else if (mode == "scale") {
-      m.mode = RosMode::kScale;
-    } else if (mode == "raw") {
-      m.mode = RosMode::kRaw;
-    } else {
-      return absl::InvalidArgumentError(
-          absl::StrCat("ROS YAML: unknown mode '", mode, "' (expected trinary, scale or raw)"));
-    }
+    DPNAV_ASSIGN_OR_RETURN(m.mode, YamlMode(n));
   }
   return m;
 }
@@ -305,12 +318,17 @@ std::string RectWorldToJson(const RectWorld& world) {
   return out;
 }
 
-absl::StatusOr<OccupancyGrid> ParseMovingAiMap(absl::string_view text, std::string name,
-                                               int64_t max_cells) {
-  max_cells = std::min(max_cells, kMaxGridCells);
-  if (text.size() > kMaxMapInputBytes)
-    return TooLarge("MovingAI map", text.size(), kMaxMapInputBytes);
-  LineReader lines(text);
+namespace {
+
+// The size a MovingAI map's header gives ("type octile", "height H",
+// "width W", in any order, then the line "map").
+struct MovingAiSize {
+  int64_t width = 0;
+  int64_t height = 0;
+};
+
+absl::StatusOr<MovingAiSize> ParseMovingAiHeader(LineReader* reader) {
+  LineReader& lines = *reader;
   absl::string_view line;
   std::optional<int64_t> width, height;
   bool have_type = false, have_map = false;
@@ -346,25 +364,38 @@ absl::StatusOr<OccupancyGrid> ParseMovingAiMap(absl::string_view text, std::stri
   if (!have_type) return absl::InvalidArgumentError("MovingAI map: missing 'type octile'");
   if (!height || !width) return absl::InvalidArgumentError("MovingAI map: missing height or width");
   if (!have_map) return absl::InvalidArgumentError("MovingAI map: missing the 'map' line");
-  if (*width * *height > max_cells) {
-    return absl::ResourceExhaustedError(absl::StrCat("MovingAI map: ", *width, " x ", *height,
+  return MovingAiSize{*width, *height};
+}
+
+}  // namespace
+
+absl::StatusOr<OccupancyGrid> ParseMovingAiMap(absl::string_view text, std::string name,
+                                               int64_t max_cells) {
+  max_cells = std::min(max_cells, kMaxGridCells);
+  if (text.size() > kMaxMapInputBytes)
+    return TooLarge("MovingAI map", text.size(), kMaxMapInputBytes);
+  LineReader lines(text);
+  absl::string_view line;
+  DPNAV_ASSIGN_OR_RETURN(const MovingAiSize size, ParseMovingAiHeader(&lines));
+  const int64_t width = size.width, height = size.height;
+  if (width * height > max_cells) {
+    return absl::ResourceExhaustedError(absl::StrCat("MovingAI map: ", width, " x ", height,
                                                      " cells exceed the limit of ", max_cells,
                                                      " cells"));
   }
   // Every row needs at least width + 1 bytes (but the last may lack '\n').
   const size_t rest = text.size();  // Coarse upper bound, checked before allocating.
-  if (static_cast<uint64_t>(*width) * static_cast<uint64_t>(*height) > rest) {
-    return absl::InvalidArgumentError(absl::StrCat("MovingAI map: truncated: ", *height,
-                                                   " rows of ", *width, " cells do not fit in ",
-                                                   rest, " bytes"));
+  if (static_cast<uint64_t>(width) * static_cast<uint64_t>(height) > rest) {
+    return absl::InvalidArgumentError(absl::StrCat("MovingAI map: truncated: ", height, " rows of ",
+                                                   width, " cells do not fit in ", rest, " bytes"));
   }
   OccupancyGrid g;
   g.name = std::move(name);
-  g.width = static_cast<int>(*width);
-  g.height = static_cast<int>(*height);
+  g.width = static_cast<int>(width);
+  g.height = static_cast<int>(height);
   g.resolution = 1.0;
   g.origin = Vec2(0, 0);
-  g.blocked.resize(static_cast<size_t>(*width * *height));
+  g.blocked.resize(static_cast<size_t>(width * height));
   for (int j = 0; j < g.height; ++j) {
     if (!lines.Next(&line)) {
       return absl::InvalidArgumentError(

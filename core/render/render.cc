@@ -185,6 +185,118 @@ absl::Status Validate(const RenderInput& input, const RenderOptions& options) {
 
 std::string PointText(const Vec2& p) { return absl::StrFormat("(%.6g, %.6g)", p.x(), p.y()); }
 
+// A colour per path: its own, else the palette's.
+std::vector<std::string> PathColors(const std::vector<RenderPath>& paths) {
+  std::vector<std::string> colors;
+  for (size_t k = 0; k < paths.size(); ++k) {
+    const RenderPath& path = paths[k];
+    colors.push_back(path.color.empty() ? kPalette[k % std::size(kPalette)] : path.color);
+  }
+  return colors;
+}
+
+// The legend: one line per path, the DP iterations, the skeleton graph,
+// each labelled raster layer, the start and goal, and the notes.
+std::vector<LegendLine> LegendLines(const RenderInput& input, const RenderOptions& options,
+                                    const std::vector<std::string>& colors) {
+  std::vector<LegendLine> legend;
+  for (size_t k = 0; k < input.paths.size(); ++k) {
+    const RenderPath& path = input.paths[k];
+    std::string swatch = absl::StrCat("stroke=\"", XmlEscape(colors[k]), "\" stroke-width=\"3\"");
+    if (path.dashed) absl::StrAppend(&swatch, " stroke-dasharray=\"6 3\"");
+    legend.push_back({swatch, absl::StrCat(path.label.empty() ? "path" : path.label, ": length ",
+                                           Len(PathLength(path.points), options.units), ", ",
+                                           path.points.size(), " points")});
+  }
+  if (!input.iterations.empty()) {
+    legend.push_back({"stroke=\"#6a51a3\" stroke-width=\"1.5\" stroke-opacity=\"0.6\"",
+                      absl::StrCat("DP iterations: ", input.iterations.size(), " (length ",
+                                   Len(PathLength(input.iterations.front()), options.units), " to ",
+                                   Len(PathLength(input.iterations.back()), options.units), ")")});
+  }
+  if (input.skeleton != nullptr && options.draw_skeleton) {
+    legend.push_back({"stroke=\"#4daf4a\" stroke-width=\"1.5\"",
+                      absl::StrCat("skeleton graph: ", input.skeleton->num_vertices(),
+                                   " vertices, ", input.skeleton->num_arcs(), " arcs")});
+  }
+  for (const RenderRaster& layer : input.rasters) {
+    if (layer.label.empty()) continue;
+    legend.push_back(
+        {absl::StrCat("stroke=\"", XmlEscape(layer.color), "\" stroke-width=\"8\""), layer.label});
+  }
+  if (input.start && input.goal) {
+    legend.push_back(
+        {"", absl::StrCat("start ", PointText(*input.start), "  goal ", PointText(*input.goal))});
+  }
+  for (const std::string& note : input.notes) legend.push_back({"", note});
+  return legend;
+}
+
+// The DP iterations, older ones faded out.
+void AppendIterations(const std::vector<Polyline>& iterations, const Frame& frame,
+                      std::string* out) {
+  if (iterations.empty()) return;
+  absl::StrAppend(out,
+                  "<g class=\"iterations\" fill=\"none\" stroke=\"#6a51a3\" "
+                  "stroke-width=\"1.5\" stroke-linejoin=\"round\">\n");
+  const size_t n = iterations.size();
+  for (size_t k = 0; k < n; ++k) {
+    // Older iterations fade out; the latest is the most visible.
+    const double opacity = 0.2 + 0.6 * (n == 1 ? 1.0 : static_cast<double>(k) / (n - 1));
+    AppendPolyline(
+        iterations[k], frame, "iteration",
+        absl::StrCat(" data-iteration=\"", k + 1, "\" stroke-opacity=\"", Num(opacity), "\""), out);
+  }
+  absl::StrAppend(out, "</g>\n");
+}
+
+void AppendPaths(const std::vector<RenderPath>& paths, const std::vector<std::string>& colors,
+                 const Frame& frame, std::string* out) {
+  for (size_t k = 0; k < paths.size(); ++k) {
+    const RenderPath& path = paths[k];
+    // Earlier paths are drawn wider, so a later one lying on top of them
+    // (a refined path over its initial one) leaves them visible as an outline.
+    const size_t n = paths.size();
+    const double width = 2.0 + 2.5 * (n == 1 ? 0.0 : static_cast<double>(n - 1 - k) / (n - 1));
+    std::string extra = absl::StrCat(
+        " data-label=\"", XmlEscape(path.label), "\" fill=\"none\" stroke=\"", XmlEscape(colors[k]),
+        "\" stroke-width=\"", Num(width), "\" stroke-linejoin=\"round\" stroke-linecap=\"round\"");
+    if (path.dashed) absl::StrAppend(&extra, " stroke-dasharray=\"7 4\"");
+    AppendPolyline(path.points, frame, "path", extra, out);
+  }
+}
+
+void AppendStartAndGoal(const RenderInput& input, const Frame& frame, std::string* out) {
+  if (input.start) {
+    absl::StrAppend(out, "<circle class=\"start\" cx=\"", Num(frame.X(input.start->x())),
+                    "\" cy=\"", Num(frame.Y(input.start->y())),
+                    "\" r=\"5\" fill=\"#1a9850\" stroke=\"#000000\"/>\n");
+  }
+  if (input.goal) {
+    absl::StrAppend(out, "<circle class=\"goal\" cx=\"", Num(frame.X(input.goal->x())), "\" cy=\"",
+                    Num(frame.Y(input.goal->y())),
+                    "\" r=\"5\" fill=\"#d73027\" stroke=\"#000000\"/>\n");
+  }
+}
+
+// The legend below the map area.
+void AppendLegend(const std::vector<LegendLine>& legend, const Frame& frame, std::string* out) {
+  const double y0 = frame.top + frame.height_px + kPad;
+  absl::StrAppend(out, "<g class=\"legend\" font-size=\"13\">\n");
+  for (size_t k = 0; k < legend.size(); ++k) {
+    const double y = y0 + k * kLegendLine + 12;
+    double x = kPad;
+    if (!legend[k].swatch.empty()) {
+      absl::StrAppend(out, "<line x1=\"", Num(x), "\" y1=\"", Num(y - 4), "\" x2=\"", Num(x + 26),
+                      "\" y2=\"", Num(y - 4), "\" ", legend[k].swatch, "/>\n");
+    }
+    x += 34;
+    absl::StrAppend(out, "<text x=\"", Num(x), "\" y=\"", Num(y), "\">", XmlEscape(legend[k].text),
+                    "</text>\n");
+  }
+  absl::StrAppend(out, "</g>\n");
+}
+
 }  // namespace
 
 RenderInput RenderInputFor(const PreparedMap& prepared) {
@@ -209,44 +321,9 @@ absl::StatusOr<std::string> RenderSvg(const RenderInput& input, const RenderOpti
   if (!title.empty()) frame.top += kTitleHeight;
 
   // Legend lines first: they decide the picture's height.
-  std::vector<LegendLine> legend;
-  std::vector<std::string> colors;
-  for (size_t k = 0; k < input.paths.size(); ++k) {
-    const RenderPath& path = input.paths[k];
-    colors.push_back(path.color.empty() ? kPalette[k % std::size(kPalette)] : path.color);
-  }
-  if (options.draw_legend) {
-    for (size_t k = 0; k < input.paths.size(); ++k) {
-      const RenderPath& path = input.paths[k];
-      std::string swatch = absl::StrCat("stroke=\"", XmlEscape(colors[k]), "\" stroke-width=\"3\"");
-      if (path.dashed) absl::StrAppend(&swatch, " stroke-dasharray=\"6 3\"");
-      legend.push_back({swatch, absl::StrCat(path.label.empty() ? "path" : path.label, ": length ",
-                                             Len(PathLength(path.points), options.units), ", ",
-                                             path.points.size(), " points")});
-    }
-    if (!input.iterations.empty()) {
-      legend.push_back(
-          {"stroke=\"#6a51a3\" stroke-width=\"1.5\" stroke-opacity=\"0.6\"",
-           absl::StrCat("DP iterations: ", input.iterations.size(), " (length ",
-                        Len(PathLength(input.iterations.front()), options.units), " to ",
-                        Len(PathLength(input.iterations.back()), options.units), ")")});
-    }
-    if (input.skeleton != nullptr && options.draw_skeleton) {
-      legend.push_back({"stroke=\"#4daf4a\" stroke-width=\"1.5\"",
-                        absl::StrCat("skeleton graph: ", input.skeleton->num_vertices(),
-                                     " vertices, ", input.skeleton->num_arcs(), " arcs")});
-    }
-    for (const RenderRaster& layer : input.rasters) {
-      if (layer.label.empty()) continue;
-      legend.push_back({absl::StrCat("stroke=\"", XmlEscape(layer.color), "\" stroke-width=\"8\""),
-                        layer.label});
-    }
-    if (input.start && input.goal) {
-      legend.push_back(
-          {"", absl::StrCat("start ", PointText(*input.start), "  goal ", PointText(*input.goal))});
-    }
-    for (const std::string& note : input.notes) legend.push_back({"", note});
-  }
+  const std::vector<std::string> colors = PathColors(input.paths);
+  const std::vector<LegendLine> legend =
+      options.draw_legend ? LegendLines(input, options, colors) : std::vector<LegendLine>();
 
   const double legend_h = legend.empty() ? 0 : legend.size() * kLegendLine + kPad;
   // Wide enough for the longest legend line (13 px sans: at most ~7.5 px a
@@ -288,59 +365,10 @@ absl::StatusOr<std::string> RenderSvg(const RenderInput& input, const RenderOpti
   if (input.skeleton != nullptr && options.draw_skeleton) {
     AppendSkeleton(*input.skeleton, frame, options.draw_skeleton_vertices, &out);
   }
-  if (!input.iterations.empty()) {
-    absl::StrAppend(&out,
-                    "<g class=\"iterations\" fill=\"none\" stroke=\"#6a51a3\" "
-                    "stroke-width=\"1.5\" stroke-linejoin=\"round\">\n");
-    const size_t n = input.iterations.size();
-    for (size_t k = 0; k < n; ++k) {
-      // Older iterations fade out; the latest is the most visible.
-      const double opacity = 0.2 + 0.6 * (n == 1 ? 1.0 : static_cast<double>(k) / (n - 1));
-      AppendPolyline(
-          input.iterations[k], frame, "iteration",
-          absl::StrCat(" data-iteration=\"", k + 1, "\" stroke-opacity=\"", Num(opacity), "\""),
-          &out);
-    }
-    absl::StrAppend(&out, "</g>\n");
-  }
-  for (size_t k = 0; k < input.paths.size(); ++k) {
-    const RenderPath& path = input.paths[k];
-    // Earlier paths are drawn wider, so a later one lying on top of them
-    // (a refined path over its initial one) leaves them visible as an outline.
-    const size_t n = input.paths.size();
-    const double width = 2.0 + 2.5 * (n == 1 ? 0.0 : static_cast<double>(n - 1 - k) / (n - 1));
-    std::string extra = absl::StrCat(
-        " data-label=\"", XmlEscape(path.label), "\" fill=\"none\" stroke=\"", XmlEscape(colors[k]),
-        "\" stroke-width=\"", Num(width), "\" stroke-linejoin=\"round\" stroke-linecap=\"round\"");
-    if (path.dashed) absl::StrAppend(&extra, " stroke-dasharray=\"7 4\"");
-    AppendPolyline(path.points, frame, "path", extra, &out);
-  }
-  if (input.start) {
-    absl::StrAppend(&out, "<circle class=\"start\" cx=\"", Num(frame.X(input.start->x())),
-                    "\" cy=\"", Num(frame.Y(input.start->y())),
-                    "\" r=\"5\" fill=\"#1a9850\" stroke=\"#000000\"/>\n");
-  }
-  if (input.goal) {
-    absl::StrAppend(&out, "<circle class=\"goal\" cx=\"", Num(frame.X(input.goal->x())), "\" cy=\"",
-                    Num(frame.Y(input.goal->y())),
-                    "\" r=\"5\" fill=\"#d73027\" stroke=\"#000000\"/>\n");
-  }
-  if (!legend.empty()) {
-    const double y0 = frame.top + frame.height_px + kPad;
-    absl::StrAppend(&out, "<g class=\"legend\" font-size=\"13\">\n");
-    for (size_t k = 0; k < legend.size(); ++k) {
-      const double y = y0 + k * kLegendLine + 12;
-      double x = kPad;
-      if (!legend[k].swatch.empty()) {
-        absl::StrAppend(&out, "<line x1=\"", Num(x), "\" y1=\"", Num(y - 4), "\" x2=\"",
-                        Num(x + 26), "\" y2=\"", Num(y - 4), "\" ", legend[k].swatch, "/>\n");
-      }
-      x += 34;
-      absl::StrAppend(&out, "<text x=\"", Num(x), "\" y=\"", Num(y), "\">",
-                      XmlEscape(legend[k].text), "</text>\n");
-    }
-    absl::StrAppend(&out, "</g>\n");
-  }
+  AppendIterations(input.iterations, frame, &out);
+  AppendPaths(input.paths, colors, frame, &out);
+  AppendStartAndGoal(input, frame, &out);
+  if (!legend.empty()) AppendLegend(legend, frame, &out);
   absl::StrAppend(&out, "</svg>\n");
   return out;
 }
