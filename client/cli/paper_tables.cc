@@ -168,6 +168,82 @@ absl::StatusOr<WorldResult> RunWorld(const WorldFile& wf, const DpOptions& paper
 // The paper's improvement ratios (Table 1): positive when P is shorter.
 double Ratio(double reference, double p) { return (reference - p) / reference * 100.0; }
 
+// Table 1: the mean path length per world and the paper's improvement
+// ratios of dp and dp_plus.
+void AppendLengthTable(const std::vector<WorldResult>& results, const DpOptions& dp,
+                       std::string* out) {
+  absl::StrAppendFormat(
+      out,
+      "### Table 1: path length\n\n"
+      "Mean path length over each world's queries (world units, mm), for the queries every "
+      "method answered; dp uses the paper's settings (W = %d, c = %g). Improvement ratios as "
+      "in the paper: w.r.t. V-graph (V - P) / V * 100, w.r.t. S-graph (S - P) / S * 100 "
+      "(positive = P is shorter).\n\n",
+      dp.window, dp.cell_size);
+  *out +=
+      "| obstacles | queries | exact optimum | V-graph | S-graph | dp (paper) | dp_plus | "
+      "dp w.r.t. V [%] | dp w.r.t. S [%] | dp_plus w.r.t. V [%] | dp_plus w.r.t. S [%] |\n"
+      "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  double sum[4] = {0, 0, 0, 0};
+  int rows = 0;
+  for (const WorldResult& r : results) {
+    if (r.counted == 0) {
+      absl::StrAppendFormat(out, "| %d | 0 of %d | - | - | - | - | - | - | - | - | - |\n",
+                            r.obstacles, r.queries);
+      continue;
+    }
+    const double v = r.mean_length[0], s = r.mean_length[1], dp = r.mean_length[2],
+                 dpp = r.mean_length[3];
+    const double ratios[4] = {Ratio(v, dp), Ratio(s, dp), Ratio(v, dpp), Ratio(s, dpp)};
+    for (int k = 0; k < 4; ++k) sum[k] += ratios[k];
+    ++rows;
+    absl::StrAppendFormat(
+        out, "| %d | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f |\n",
+        r.obstacles,
+        r.counted == r.queries ? absl::StrCat(r.counted)
+                               : absl::StrCat(r.counted, " of ", r.queries),
+        r.mean_optimal, v, s, dp, dpp, ratios[0], ratios[1], ratios[2], ratios[3]);
+  }
+  if (rows > 0) {
+    absl::StrAppendFormat(out,
+                          "| **average** | | | | | | | **%.2f** | **%.2f** | **%.2f** | **%.2f** "
+                          "|\n",
+                          sum[0] / rows, sum[1] / rows, sum[2] / rows, sum[3] / rows);
+  }
+  *out +=
+      "\nThe paper (Yoon & Park, Table 1) reports on average -1.40 % w.r.t. the V-graph and "
+      "13.35 % w.r.t. the S-graph for its DP method.\n\n";
+}
+
+// Table 2: preparation and mean query times, then the queries left out.
+void AppendTimeTable(const std::vector<WorldResult>& results, int repeat, std::string* out) {
+  absl::StrAppendFormat(
+      out,
+      "### Table 2: computation time\n\n"
+      "Mean time per query in ms (one thread, this machine; each query's fastest of %d runs), "
+      "over the same queries. "
+      "Preparation is per map and shared: the skeleton graph (rasterise, thin, build; used by "
+      "S-graph, dp and dp_plus) and the visibility graph (V-graph). The paper's times (0.56 s "
+      "to 7.69 s on a Pentium IV) include building the graphs.\n\n"
+      "| obstacles | skeleton prep [ms] | V-graph prep [ms] | V-graph [ms] | S-graph [ms] | "
+      "dp (paper) [ms] | dp_plus [ms] |\n"
+      "|---:|---:|---:|---:|---:|---:|---:|\n",
+      repeat);
+  for (const WorldResult& r : results) {
+    absl::StrAppendFormat(out, "| %d | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f |\n", r.obstacles,
+                          r.prepare_ms, r.visibility_ms, r.mean_ms[0], r.mean_ms[1], r.mean_ms[2],
+                          r.mean_ms[3]);
+  }
+  std::vector<std::string> failures;
+  for (const WorldResult& r : results) {
+    failures.insert(failures.end(), r.failures.begin(), r.failures.end());
+  }
+  if (!failures.empty()) {
+    absl::StrAppendFormat(out, "\nQueries left out (%d failures):\n\n", failures.size());
+    for (const std::string& f : failures) absl::StrAppend(out, "- ", f, "\n");
+  }
+}
+
 }  // namespace
 
 int RunPaperTables(int argc, char** argv) {
@@ -211,73 +287,8 @@ int RunPaperTables(int argc, char** argv) {
   }
 
   std::string out;
-  absl::StrAppendFormat(
-      &out,
-      "### Table 1: path length\n\n"
-      "Mean path length over each world's queries (world units, mm), for the queries every "
-      "method answered; dp uses the paper's settings (W = %d, c = %g). Improvement ratios as "
-      "in the paper: w.r.t. V-graph (V - P) / V * 100, w.r.t. S-graph (S - P) / S * 100 "
-      "(positive = P is shorter).\n\n",
-      paper_dp.window, paper_dp.cell_size);
-  out +=
-      "| obstacles | queries | exact optimum | V-graph | S-graph | dp (paper) | dp_plus | "
-      "dp w.r.t. V [%] | dp w.r.t. S [%] | dp_plus w.r.t. V [%] | dp_plus w.r.t. S [%] |\n"
-      "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  double sum[4] = {0, 0, 0, 0};
-  int rows = 0;
-  for (const WorldResult& r : results) {
-    if (r.counted == 0) {
-      absl::StrAppendFormat(&out, "| %d | 0 of %d | - | - | - | - | - | - | - | - | - |\n",
-                            r.obstacles, r.queries);
-      continue;
-    }
-    const double v = r.mean_length[0], s = r.mean_length[1], dp = r.mean_length[2],
-                 dpp = r.mean_length[3];
-    const double ratios[4] = {Ratio(v, dp), Ratio(s, dp), Ratio(v, dpp), Ratio(s, dpp)};
-    for (int k = 0; k < 4; ++k) sum[k] += ratios[k];
-    ++rows;
-    absl::StrAppendFormat(
-        &out, "| %d | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f |\n",
-        r.obstacles,
-        r.counted == r.queries ? absl::StrCat(r.counted)
-                               : absl::StrCat(r.counted, " of ", r.queries),
-        r.mean_optimal, v, s, dp, dpp, ratios[0], ratios[1], ratios[2], ratios[3]);
-  }
-  if (rows > 0) {
-    absl::StrAppendFormat(&out,
-                          "| **average** | | | | | | | **%.2f** | **%.2f** | **%.2f** | **%.2f** "
-                          "|\n",
-                          sum[0] / rows, sum[1] / rows, sum[2] / rows, sum[3] / rows);
-  }
-  out +=
-      "\nThe paper (Yoon & Park, Table 1) reports on average -1.40 % w.r.t. the V-graph and "
-      "13.35 % w.r.t. the S-graph for its DP method.\n\n";
-
-  absl::StrAppendFormat(
-      &out,
-      "### Table 2: computation time\n\n"
-      "Mean time per query in ms (one thread, this machine; each query's fastest of %d runs), "
-      "over the same queries. "
-      "Preparation is per map and shared: the skeleton graph (rasterise, thin, build; used by "
-      "S-graph, dp and dp_plus) and the visibility graph (V-graph). The paper's times (0.56 s "
-      "to 7.69 s on a Pentium IV) include building the graphs.\n\n"
-      "| obstacles | skeleton prep [ms] | V-graph prep [ms] | V-graph [ms] | S-graph [ms] | "
-      "dp (paper) [ms] | dp_plus [ms] |\n"
-      "|---:|---:|---:|---:|---:|---:|---:|\n",
-      *repeat);
-  for (const WorldResult& r : results) {
-    absl::StrAppendFormat(&out, "| %d | %.1f | %.1f | %.3f | %.3f | %.3f | %.3f |\n", r.obstacles,
-                          r.prepare_ms, r.visibility_ms, r.mean_ms[0], r.mean_ms[1], r.mean_ms[2],
-                          r.mean_ms[3]);
-  }
-  std::vector<std::string> failures;
-  for (const WorldResult& r : results) {
-    failures.insert(failures.end(), r.failures.begin(), r.failures.end());
-  }
-  if (!failures.empty()) {
-    absl::StrAppendFormat(&out, "\nQueries left out (%d failures):\n\n", failures.size());
-    for (const std::string& f : failures) absl::StrAppend(&out, "- ", f, "\n");
-  }
+  AppendLengthTable(results, paper_dp, &out);
+  AppendTimeTable(results, static_cast<int>(*repeat), &out);
   std::fwrite(out.data(), 1, out.size(), stdout);
   std::fflush(stdout);
   return kExitOk;

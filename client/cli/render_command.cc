@@ -22,6 +22,7 @@
 #include "core/planning/planner.h"
 #include "core/planning/prepared_map.h"
 #include "core/planning/raster.h"
+#include "core/planning/status_macros.h"
 #include "core/render/render.h"
 #include "core/render/render_plan.h"
 #include "core/render/render_png.h"
@@ -97,9 +98,166 @@ absl::StatusOr<std::vector<PlannerKind>> ParsePlanners(absl::string_view text) {
 }
 
 struct Query {
-  Vec2 start;
-  Vec2 goal;
+  Vec2 start{0, 0};
+  Vec2 goal{0, 0};
 };
+
+// The render flags, checked before any map is loaded (a usage error should
+// not wait for a big map).
+struct RenderFlags {
+  std::string map_path;
+  std::string out_path;
+  std::optional<std::string> png_path;
+  int64_t id = 0;
+  bool has_from_to = false;  // --from/--to given (--scen is read later).
+  Query from_to;
+  std::vector<PlannerKind> planners;
+  double radius = 0;
+  int64_t window = 0;
+  double cell = 0;
+  double raster_resolution = 0;
+  int64_t size = 1000;
+  std::optional<int> thinning;  // -1: the final image.
+  MapFormat format = MapFormat::kRectWorldJson;
+};
+
+// Every error is a usage error.
+absl::StatusOr<RenderFlags> ParseRenderFlags(const ParsedFlags& flags) {
+  RenderFlags f;
+  DPNAV_ASSIGN_OR_RETURN(f.map_path, flags.GetRequired("map"));
+  DPNAV_ASSIGN_OR_RETURN(f.out_path, flags.GetRequired("out"));
+  f.png_path = flags.Get("png");
+  if (f.png_path && f.png_path->empty()) return absl::InvalidArgumentError("--png is empty");
+  if (flags.Has("scen") && (flags.Has("from") || flags.Has("to"))) {
+    return absl::InvalidArgumentError("give either --scen or --from/--to, not both");
+  }
+  if (flags.Has("from") != flags.Has("to")) {
+    return absl::InvalidArgumentError("--from and --to go together");
+  }
+  if (flags.Has("id") && !flags.Has("scen")) return absl::InvalidArgumentError("--id needs --scen");
+  DPNAV_ASSIGN_OR_RETURN(f.id, flags.GetInt("id", 0));
+  if (f.id < 0) return absl::InvalidArgumentError("--id must be >= 0");
+  if (flags.Has("from")) {
+    DPNAV_ASSIGN_OR_RETURN(const Vec2 from, ParsePoint("from", *flags.Get("from")));
+    DPNAV_ASSIGN_OR_RETURN(const Vec2 to, ParsePoint("to", *flags.Get("to")));
+    f.has_from_to = true;
+    f.from_to = Query{from, to};
+  }
+  DPNAV_ASSIGN_OR_RETURN(f.planners, ParsePlanners(flags.Get("planner").value_or("dp,dp_plus")));
+  DPNAV_ASSIGN_OR_RETURN(f.radius, flags.GetDouble("robot-radius", 0));
+  if (f.radius < 0) return absl::InvalidArgumentError("--robot-radius must be >= 0");
+  DPNAV_ASSIGN_OR_RETURN(f.window, flags.GetInt("window", 0));
+  if (flags.Has("window") && (f.window < 1 || f.window > kMaxWindow || f.window % 2 == 0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--window must be an odd integer in 1..", kMaxWindow));
+  }
+  DPNAV_ASSIGN_OR_RETURN(f.cell, flags.GetDouble("cell", 0));
+  if (flags.Has("cell") && f.cell <= 0) return absl::InvalidArgumentError("--cell must be > 0");
+  DPNAV_ASSIGN_OR_RETURN(f.raster_resolution, flags.GetDouble("raster-resolution", 0));
+  if (flags.Has("raster-resolution") && f.raster_resolution <= 0) {
+    return absl::InvalidArgumentError("--raster-resolution must be > 0");
+  }
+  DPNAV_ASSIGN_OR_RETURN(f.size, flags.GetInt("size", 1000));
+  if (f.size < 16 || f.size > 16384) {
+    return absl::InvalidArgumentError("--size must be between 16 and 16384");
+  }
+  if (auto t = flags.Get("thinning")) {
+    int64_t n = 0;
+    if (*t == "final") {
+      f.thinning = -1;
+    } else if (absl::SimpleAtoi(*t, &n) && n >= 0 && n <= 1000000) {
+      f.thinning = static_cast<int>(n);
+    } else {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--thinning: '", *t, "' is not a count or 'final'"));
+    }
+  }
+  DPNAV_ASSIGN_OR_RETURN(f.format, MapFormatFromPath(f.map_path));
+  return f;
+}
+
+// The thinning image part-way (paper Fig. 3 b, c) as a raster layer of
+// *input; *snapshot holds the image the layer points to.
+absl::Status AddThinningLayer(const PreparedMap& pm, int thinning,
+                              std::optional<ThinningSnapshot>* snapshot, RenderInput* input) {
+  DPNAV_ASSIGN_OR_RETURN(const Raster raster,
+                         RasterizeMap(pm.map(), pm.options().raster_resolution));
+  DPNAV_ASSIGN_OR_RETURN(*snapshot, ThinningAfter(raster, thinning));
+  std::string label =
+      thinning == 0
+          ? absl::StrCat("free space raster, ", raster.width, " x ", raster.height, " cells")
+          : absl::StrCat("thinning image after ", (*snapshot)->iterations, " Zhang-Suen iterations",
+                         (*snapshot)->finished ? " (final)" : "");
+  input->rasters.push_back({&(*snapshot)->image, label, "#9ecae1", 1.0});
+  return absl::OkStatus();
+}
+
+// What the JSON line says about the planned paths.
+void AddPathsInfo(const PicturePaths& paths, nlohmann::ordered_json* info) {
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+  for (const RenderPath& p : paths.paths) {
+    arr.push_back(
+        {{"label", p.label}, {"length", PathLength(p.points)}, {"points", p.points.size()}});
+  }
+  (*info)["paths"] = std::move(arr);
+  (*info)["iterations"] = paths.iterations.size();
+  if (!paths.iterations.empty()) {
+    nlohmann::ordered_json lens = nlohmann::ordered_json::array();
+    for (const Polyline& it : paths.iterations) lens.push_back(PathLength(it));
+    (*info)["iteration_lengths"] = std::move(lens);
+  }
+  if (!paths.notes.empty()) (*info)["notes"] = paths.notes;
+}
+
+// The paths `req` asks for, planned and drawn, and described in *info.
+absl::Status AddPlannedPaths(const PreparedMap& pm, const PictureRequest& req, RenderInput* input,
+                             nlohmann::ordered_json* info) {
+  DPNAV_ASSIGN_OR_RETURN(const PicturePaths planned, PlanPicturePaths(pm, req));
+  input->paths = planned.paths;
+  input->iterations = planned.iterations;
+  input->notes = planned.notes;
+  input->start = req.start;
+  input->goal = req.goal;
+  AddPathsInfo(planned, info);
+  return absl::OkStatus();
+}
+
+// What the JSON line says about the map and the picture.
+nlohmann::ordered_json PictureInfo(const PreparedMap& pm, const Map& map,
+                                   const std::string& out_path, const std::string& units) {
+  nlohmann::ordered_json info;
+  info["map"] = MapName(map);
+  info["out"] = out_path;
+  info["units"] = units;
+  info["skeleton_vertices"] = pm.skeleton().num_vertices();
+  info["skeleton_arcs"] = pm.skeleton().num_arcs();
+  return info;
+}
+
+RenderOptions PictureOptions(const ParsedFlags& flags, const RenderFlags& f) {
+  RenderOptions options;
+  options.size_px = static_cast<int>(f.size);
+  options.y_axis = f.format == MapFormat::kMovingAi ? YAxis::kDown : YAxis::kUp;
+  options.draw_skeleton = !flags.Has("no-skeleton");
+  options.draw_skeleton_vertices = !flags.Has("no-vertices");
+  options.units = flags.Get("units").value_or(
+      f.format == MapFormat::kRectWorldJson ? "mm"
+                                            : (f.format == MapFormat::kRosYaml ? "m" : "cells"));
+  return options;
+}
+
+// The SVG written, and the PNG when asked for.
+absl::Status WritePicture(const RenderInput& input, const RenderOptions& options,
+                          const RenderFlags& f, nlohmann::ordered_json* info) {
+  DPNAV_ASSIGN_OR_RETURN(const std::string svg, RenderSvg(input, options));
+  DPNAV_RETURN_IF_ERROR(WriteFileBytes(f.out_path, svg));
+  (*info)["svg_bytes"] = svg.size();
+  if (f.png_path) {
+    DPNAV_RETURN_IF_ERROR(ConvertSvgFileToPng(f.out_path, *f.png_path));
+    (*info)["png"] = *f.png_path;
+  }
+  return absl::OkStatus();
+}
 
 }  // namespace
 
@@ -113,178 +271,67 @@ int RunRender(int argc, char** argv) {
     PrintUsage(stdout);
     return kExitOk;
   }
-  // Flags first: a usage error should not wait for a big map to load.
-  auto map_path = flags->GetRequired("map");
-  if (!map_path.ok()) return PrintError(kName, map_path.status().message(), kExitUsage);
-  auto out_path = flags->GetRequired("out");
-  if (!out_path.ok()) return PrintError(kName, out_path.status().message(), kExitUsage);
-  const std::optional<std::string> png_path = flags->Get("png");
-  if (png_path && png_path->empty()) return PrintError(kName, "--png is empty", kExitUsage);
-  if (flags->Has("scen") && (flags->Has("from") || flags->Has("to"))) {
-    return PrintError(kName, "give either --scen or --from/--to, not both", kExitUsage);
-  }
-  if (flags->Has("from") != flags->Has("to")) {
-    return PrintError(kName, "--from and --to go together", kExitUsage);
-  }
-  if (flags->Has("id") && !flags->Has("scen")) {
-    return PrintError(kName, "--id needs --scen", kExitUsage);
-  }
-  auto id = flags->GetInt("id", 0);
-  if (!id.ok()) return PrintError(kName, id.status().message(), kExitUsage);
-  if (*id < 0) return PrintError(kName, "--id must be >= 0", kExitUsage);
-  std::optional<Query> query;
-  if (flags->Has("from")) {
-    auto from = ParsePoint("from", *flags->Get("from"));
-    if (!from.ok()) return PrintError(kName, from.status().message(), kExitUsage);
-    auto to = ParsePoint("to", *flags->Get("to"));
-    if (!to.ok()) return PrintError(kName, to.status().message(), kExitUsage);
-    query = Query{*from, *to};
-  }
-  auto planners = ParsePlanners(flags->Get("planner").value_or("dp,dp_plus"));
-  if (!planners.ok()) return PrintError(kName, planners.status().message(), kExitUsage);
-  auto radius = flags->GetDouble("robot-radius", 0);
-  if (!radius.ok()) return PrintError(kName, radius.status().message(), kExitUsage);
-  if (*radius < 0) return PrintError(kName, "--robot-radius must be >= 0", kExitUsage);
-  auto window = flags->GetInt("window", 0);
-  if (!window.ok()) return PrintError(kName, window.status().message(), kExitUsage);
-  if (flags->Has("window") && (*window < 1 || *window > kMaxWindow || *window % 2 == 0)) {
-    return PrintError(kName, absl::StrCat("--window must be an odd integer in 1..", kMaxWindow),
-                      kExitUsage);
-  }
-  auto cell = flags->GetDouble("cell", 0);
-  if (!cell.ok()) return PrintError(kName, cell.status().message(), kExitUsage);
-  if (flags->Has("cell") && *cell <= 0) return PrintError(kName, "--cell must be > 0", kExitUsage);
-  auto raster_res = flags->GetDouble("raster-resolution", 0);
-  if (!raster_res.ok()) return PrintError(kName, raster_res.status().message(), kExitUsage);
-  if (flags->Has("raster-resolution") && *raster_res <= 0) {
-    return PrintError(kName, "--raster-resolution must be > 0", kExitUsage);
-  }
-  auto size = flags->GetInt("size", 1000);
-  if (!size.ok()) return PrintError(kName, size.status().message(), kExitUsage);
-  if (*size < 16 || *size > 16384) {
-    return PrintError(kName, "--size must be between 16 and 16384", kExitUsage);
-  }
-  std::optional<int> thinning;
-  if (auto t = flags->Get("thinning")) {
-    int64_t n = 0;
-    if (*t == "final") {
-      thinning = -1;
-    } else if (absl::SimpleAtoi(*t, &n) && n >= 0 && n <= 1000000) {
-      thinning = static_cast<int>(n);
-    } else {
-      return PrintError(kName, absl::StrCat("--thinning: '", *t, "' is not a count or 'final'"),
-                        kExitUsage);
-    }
-  }
-  auto format = MapFormatFromPath(*map_path);
-  if (!format.ok()) return PrintError(kName, format.status().message(), kExitUsage);
+  absl::StatusOr<RenderFlags> parsed = ParseRenderFlags(*flags);
+  if (!parsed.ok()) return PrintError(kName, parsed.status().message(), kExitUsage);
+  const RenderFlags& f = *parsed;
 
   // Inputs.
   MapReadOptions read_opts;
   read_opts.unknown_is_free = flags->Has("unknown-is-free");
+  std::optional<Query> query;
+  if (f.has_from_to) query = f.from_to;
   if (flags->Has("scen")) {
     auto queries = ReadScenarioFile(*flags->Get("scen"));
     if (!queries.ok()) return PrintError(kName, queries.status(), kExitError);
-    if (static_cast<size_t>(*id) >= queries->size()) {
+    if (static_cast<size_t>(f.id) >= queries->size()) {
       return PrintError(
           kName,
-          absl::StrCat("--id ", *id, " is past the scenario's ", queries->size(), " queries"),
+          absl::StrCat("--id ", f.id, " is past the scenario's ", queries->size(), " queries"),
           kExitError);
     }
-    const auto [start, goal] = QueryPoints(*format, (*queries)[*id]);
+    const auto [start, goal] = QueryPoints(f.format, (*queries)[f.id]);
     query = Query{start, goal};
   }
   PrepareOptions prep_opts;
-  prep_opts.robot_radius = *radius;
-  prep_opts.raster_resolution = *raster_res;
-  auto loaded = LoadPreparedMap(*map_path, read_opts, prep_opts);
+  prep_opts.robot_radius = f.radius;
+  prep_opts.raster_resolution = f.raster_resolution;
+  auto loaded = LoadPreparedMap(f.map_path, read_opts, prep_opts);
   if (!loaded.ok()) return PrintError(kName, loaded.status(), kExitError);
   const Map* map = &loaded->map;
   const PreparedMap& pm = *loaded->prepared;
 
-  RenderOptions options;
-  options.size_px = static_cast<int>(*size);
-  options.y_axis = *format == MapFormat::kMovingAi ? YAxis::kDown : YAxis::kUp;
-  options.draw_skeleton = !flags->Has("no-skeleton");
-  options.draw_skeleton_vertices = !flags->Has("no-vertices");
-  options.units = flags->Get("units").value_or(
-      *format == MapFormat::kRectWorldJson ? "mm"
-                                           : (*format == MapFormat::kRosYaml ? "m" : "cells"));
-
+  const RenderOptions options = PictureOptions(*flags, f);
   RenderInput input = RenderInputFor(pm);
-  if (*radius > 0) input.original_map = map;
+  if (f.radius > 0) input.original_map = map;
   input.title = flags->Get("title").value_or("");
-
-  // The thinning image part-way (paper Fig. 3 b, c).
   std::optional<ThinningSnapshot> snapshot;
-  if (thinning) {
-    auto raster = RasterizeMap(pm.map(), pm.options().raster_resolution);
-    if (!raster.ok()) return PrintError(kName, raster.status(), kExitError);
-    auto snap = ThinningAfter(*raster, *thinning);
-    if (!snap.ok()) return PrintError(kName, snap.status(), kExitError);
-    snapshot = std::move(*snap);
-    std::string label =
-        *thinning == 0
-            ? absl::StrCat("free space raster, ", raster->width, " x ", raster->height, " cells")
-            : absl::StrCat("thinning image after ", snapshot->iterations, " Zhang-Suen iterations",
-                           snapshot->finished ? " (final)" : "");
-    input.rasters.push_back({&snapshot->image, label, "#9ecae1", 1.0});
+  if (f.thinning) {
+    if (absl::Status s = AddThinningLayer(pm, *f.thinning, &snapshot, &input); !s.ok()) {
+      return PrintError(kName, s, kExitError);
+    }
   }
 
-  nlohmann::ordered_json info;
-  info["map"] = MapName(*map);
-  info["out"] = *out_path;
-  info["units"] = options.units;
-  info["skeleton_vertices"] = pm.skeleton().num_vertices();
-  info["skeleton_arcs"] = pm.skeleton().num_arcs();
+  nlohmann::ordered_json info = PictureInfo(pm, *map, f.out_path, options.units);
   if (snapshot) info["thinning_iterations"] = snapshot->iterations;
 
-  PicturePaths paths;
   if (query) {
     PictureRequest req;
     req.start = query->start;
     req.goal = query->goal;
-    req.planners = *planners;
-    req.dp.window = static_cast<int>(*window);
-    req.dp.cell_size = *cell;
+    req.planners = f.planners;
+    req.dp.window = static_cast<int>(f.window);
+    req.dp.cell_size = f.cell;
     req.iterations = flags->Has("iterations");
     req.units = options.units;
-    auto planned = PlanPicturePaths(pm, req);
-    if (!planned.ok()) return PrintError(kName, planned.status(), kExitUsage);
-    paths = std::move(*planned);
-    input.paths = paths.paths;
-    input.iterations = paths.iterations;
-    input.notes = paths.notes;
-    input.start = query->start;
-    input.goal = query->goal;
-    nlohmann::ordered_json arr = nlohmann::ordered_json::array();
-    for (const RenderPath& p : paths.paths) {
-      arr.push_back(
-          {{"label", p.label}, {"length", PathLength(p.points)}, {"points", p.points.size()}});
+    if (absl::Status s = AddPlannedPaths(pm, req, &input, &info); !s.ok()) {
+      return PrintError(kName, s, kExitUsage);
     }
-    info["paths"] = std::move(arr);
-    info["iterations"] = paths.iterations.size();
-    if (!paths.iterations.empty()) {
-      nlohmann::ordered_json lens = nlohmann::ordered_json::array();
-      for (const Polyline& it : paths.iterations) lens.push_back(PathLength(it));
-      info["iteration_lengths"] = std::move(lens);
-    }
-    if (!paths.notes.empty()) info["notes"] = paths.notes;
   } else if (flags->Has("iterations")) {
     return PrintError(kName, "--iterations needs a query (--scen or --from/--to)", kExitUsage);
   }
 
-  auto svg = RenderSvg(input, options);
-  if (!svg.ok()) return PrintError(kName, svg.status(), kExitError);
-  if (absl::Status s = WriteFileBytes(*out_path, *svg); !s.ok()) {
+  if (absl::Status s = WritePicture(input, options, f, &info); !s.ok()) {
     return PrintError(kName, s, kExitError);
-  }
-  info["svg_bytes"] = svg->size();
-  if (png_path) {
-    if (absl::Status s = ConvertSvgFileToPng(*out_path, *png_path); !s.ok()) {
-      return PrintError(kName, s, kExitError);
-    }
-    info["png"] = *png_path;
   }
   WriteJsonLine(stdout, info);
   std::fflush(stdout);

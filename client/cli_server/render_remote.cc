@@ -54,82 +54,97 @@ std::vector<FlagSpec> RemoteRenderFlagSpecs() {
   };
 }
 
-int RunRemoteRender(Client& client, const ParsedFlags& flags, const std::vector<std::string>&) {
-  v1::RenderPathRequest request;
-  if (flags.Has("map-id") && flags.Has("map")) {
-    return PrintError(kLabel, "give --map-id or --map, not both", kExitUsage);
+namespace {
+
+// --planner P[,P...] into the request.
+absl::Status AddPlanners(const ParsedFlags& flags, v1::RenderPathRequest* request) {
+  auto planners = flags.Get("planner");
+  if (!planners) return absl::OkStatus();
+  for (absl::string_view name : absl::StrSplit(*planners, ',', absl::SkipEmpty())) {
+    auto p = PlannerFromName(std::string(name));
+    if (!p.ok()) return p.status();
+    request->add_planners(*p);
   }
-  auto map = flags.GetRequired(flags.Has("map") ? "map" : "map-id");
-  if (!map.ok()) return PrintError(kLabel, map.status().message(), kExitUsage);
-  request.set_map_id(*map);
-  for (const char* name : {"from", "to"}) {
-    auto text = flags.GetRequired(name);
-    if (!text.ok()) return PrintError(kLabel, text.status().message(), kExitUsage);
-    auto p = ParsePointFlag(name, *text);
-    if (!p.ok()) return PrintError(kLabel, p.status().message(), kExitUsage);
-    *(name[0] == 'f' ? request.mutable_start() : request.mutable_goal()) = *p;
-  }
-  auto out = flags.GetRequired("out");
-  if (!out.ok()) return PrintError(kLabel, out.status().message(), kExitUsage);
-  if (absl::EndsWithIgnoreCase(*out, ".png")) {
-    request.set_format(v1::IMAGE_FORMAT_PNG);
-  } else if (absl::EndsWithIgnoreCase(*out, ".svg")) {
-    request.set_format(v1::IMAGE_FORMAT_SVG);
-  } else {
-    return PrintError(kLabel, absl::StrCat("--out '", *out, "' must end in .svg or .png"),
-                      kExitUsage);
-  }
-  if (auto planners = flags.Get("planner")) {
-    for (absl::string_view name : absl::StrSplit(*planners, ',', absl::SkipEmpty())) {
-      auto p = PlannerFromName(std::string(name));
-      if (!p.ok()) return PrintError(kLabel, p.status().message(), kExitUsage);
-      request.add_planners(*p);
-    }
-    if (request.planners_size() == 0) {
-      return PrintError(kLabel, "--planner: no planner named", kExitUsage);
-    }
-  }
+  if (request->planners_size() == 0)
+    return absl::InvalidArgumentError("--planner: no planner named");
+  return absl::OkStatus();
+}
+
+// The DP and picture numbers: window, iterations, size, cell, robot radius.
+absl::Status AddNumbers(const ParsedFlags& flags, v1::RenderPathRequest* request) {
   auto window = GetCount(flags, "window", 1000001);
-  if (!window.ok()) return PrintError(kLabel, window.status().message(), kExitUsage);
-  request.set_window(*window);
+  if (!window.ok()) return window.status();
+  request->set_window(*window);
   auto iterations = GetCount(flags, "max-iterations", 1000000000);
-  if (!iterations.ok()) return PrintError(kLabel, iterations.status().message(), kExitUsage);
-  request.set_max_iterations(*iterations);
+  if (!iterations.ok()) return iterations.status();
+  request->set_max_iterations(*iterations);
   auto drawn = GetCount(flags, "iterations-drawn", 1000000);
-  if (!drawn.ok()) return PrintError(kLabel, drawn.status().message(), kExitUsage);
-  request.set_iterations_drawn(*drawn);
+  if (!drawn.ok()) return drawn.status();
+  request->set_iterations_drawn(*drawn);
   auto size = GetCount(flags, "size", 1000000);
-  if (!size.ok()) return PrintError(kLabel, size.status().message(), kExitUsage);
-  request.set_size_px(*size);
+  if (!size.ok()) return size.status();
+  request->set_size_px(*size);
   auto cell = flags.GetDouble("cell", 0);
-  if (!cell.ok()) return PrintError(kLabel, cell.status().message(), kExitUsage);
-  if (!(*cell >= 0)) return PrintError(kLabel, "--cell must be >= 0", kExitUsage);
-  request.set_cell_size(*cell);
+  if (!cell.ok()) return cell.status();
+  if (!(*cell >= 0)) return absl::InvalidArgumentError("--cell must be >= 0");
+  request->set_cell_size(*cell);
   if (flags.Has("robot-radius")) {
     auto radius = flags.GetDouble("robot-radius", 0);
-    if (!radius.ok()) return PrintError(kLabel, radius.status().message(), kExitUsage);
-    if (!(*radius >= 0)) return PrintError(kLabel, "--robot-radius must be >= 0", kExitUsage);
-    request.set_robot_radius(*radius);
+    if (!radius.ok()) return radius.status();
+    if (!(*radius >= 0)) return absl::InvalidArgumentError("--robot-radius must be >= 0");
+    request->set_robot_radius(*radius);
   }
-  request.set_show_iterations(flags.Has("iterations"));
-  if (flags.Has("no-skeleton")) request.set_show_skeleton(false);
-  if (flags.Has("no-vertices")) request.set_show_vertices(false);
-  request.set_y_down(flags.Has("y-down"));
-  request.set_units(flags.Get("units").value_or(""));
-  request.set_title(flags.Get("title").value_or(""));
+  return absl::OkStatus();
+}
 
-  auto response = client.RenderPath(request);
-  if (!response.ok()) return PrintError(kLabel, response.status(), kExitError);
-  if (absl::Status s = WriteFileBytes(*out, response->image()); !s.ok()) {
-    return PrintError(kLabel, s, kExitError);
+// The request the flags describe, and in *out the file to write; every
+// error is a usage error.
+absl::Status BuildRequest(const ParsedFlags& flags, v1::RenderPathRequest* request,
+                          std::string* out) {
+  if (flags.Has("map-id") && flags.Has("map")) {
+    return absl::InvalidArgumentError("give --map-id or --map, not both");
   }
+  auto map = flags.GetRequired(flags.Has("map") ? "map" : "map-id");
+  if (!map.ok()) return map.status();
+  request->set_map_id(*map);
+  for (const char* name : {"from", "to"}) {
+    auto text = flags.GetRequired(name);
+    if (!text.ok()) return text.status();
+    auto p = ParsePointFlag(name, *text);
+    if (!p.ok()) return p.status();
+    *(name[0] == 'f' ? request->mutable_start() : request->mutable_goal()) = *p;
+  }
+  auto out_flag = flags.GetRequired("out");
+  if (!out_flag.ok()) return out_flag.status();
+  *out = *out_flag;
+  if (absl::EndsWithIgnoreCase(*out, ".png")) {
+    request->set_format(v1::IMAGE_FORMAT_PNG);
+  } else if (absl::EndsWithIgnoreCase(*out, ".svg")) {
+    request->set_format(v1::IMAGE_FORMAT_SVG);
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat("--out '", *out, "' must end in .svg or .png"));
+  }
+  if (absl::Status s = AddPlanners(flags, request); !s.ok()) return s;
+  if (absl::Status s = AddNumbers(flags, request); !s.ok()) return s;
+  request->set_show_iterations(flags.Has("iterations"));
+  if (flags.Has("no-skeleton")) request->set_show_skeleton(false);
+  if (flags.Has("no-vertices")) request->set_show_vertices(false);
+  request->set_y_down(flags.Has("y-down"));
+  request->set_units(flags.Get("units").value_or(""));
+  request->set_title(flags.Get("title").value_or(""));
+  return absl::OkStatus();
+}
+
+// The JSON line about the picture and its paths.
+nlohmann::ordered_json RenderInfo(const v1::RenderPathRequest& request, const std::string& out,
+                                  const v1::RenderPathResponse& response) {
   nlohmann::ordered_json info;
   info["map_id"] = request.map_id();
-  info["out"] = *out;
-  info["content_type"] = response->content_type();
-  info["bytes"] = response->image().size();
+  info["out"] = out;
+  info["content_type"] = response.content_type();
+  info["bytes"] = response.image().size();
   nlohmann::ordered_json paths = nlohmann::ordered_json::array();
-  for (const v1::RenderedPath& p : response->paths()) {
+  for (const v1::RenderedPath& p : response.paths()) {
     nlohmann::ordered_json j;
     j["label"] = p.label();
     j["status"] = OutcomeName(p.outcome());
@@ -142,12 +157,28 @@ int RunRemoteRender(Client& client, const ParsedFlags& flags, const std::vector<
     paths.push_back(std::move(j));
   }
   info["paths"] = std::move(paths);
-  if (response->iteration_lengths_size() > 0) {
-    info["iteration_lengths"] = std::vector<double>(response->iteration_lengths().begin(),
-                                                    response->iteration_lengths().end());
+  if (response.iteration_lengths_size() > 0) {
+    info["iteration_lengths"] = std::vector<double>(response.iteration_lengths().begin(),
+                                                    response.iteration_lengths().end());
   }
-  info["render_us"] = response->render_us();
-  WriteJsonLine(stdout, info);
+  info["render_us"] = response.render_us();
+  return info;
+}
+
+}  // namespace
+
+int RunRemoteRender(Client& client, const ParsedFlags& flags, const std::vector<std::string>&) {
+  v1::RenderPathRequest request;
+  std::string out;
+  if (absl::Status s = BuildRequest(flags, &request, &out); !s.ok()) {
+    return PrintError(kLabel, s.message(), kExitUsage);
+  }
+  auto response = client.RenderPath(request);
+  if (!response.ok()) return PrintError(kLabel, response.status(), kExitError);
+  if (absl::Status s = WriteFileBytes(out, response->image()); !s.ok()) {
+    return PrintError(kLabel, s, kExitError);
+  }
+  WriteJsonLine(stdout, RenderInfo(request, out, *response));
   std::fflush(stdout);
   if (std::ferror(stdout)) return PrintError(kLabel, "error writing stdout", kExitError);
   return kExitOk;

@@ -235,6 +235,29 @@ bool TakesValue(const std::vector<FlagSpec>& specs, absl::string_view arg) {
   return false;
 }
 
+const ServerCommand* FindCommand(absl::string_view name) {
+  const ServerCommand* command = nullptr;
+  for (const ServerCommand& c : Commands()) {
+    if (name == c.name) command = &c;
+  }
+  return command;
+}
+
+// The command's arguments split into flags (with their values) and
+// positional arguments.
+void SplitCommandArgs(int argc, char** argv, const std::vector<FlagSpec>& specs,
+                      std::vector<std::string>* flag_args, std::vector<std::string>* positionals) {
+  for (int k = 0; k < argc; ++k) {
+    const absl::string_view arg = argv[k];
+    if (arg.substr(0, 2) == "--" || arg == "-h") {
+      flag_args->emplace_back(arg);
+      if (TakesValue(specs, arg) && k + 1 < argc) flag_args->emplace_back(argv[++k]);
+    } else {
+      positionals->emplace_back(arg);
+    }
+  }
+}
+
 }  // namespace
 
 int RunServerCommand(int argc, char** argv) {
@@ -275,10 +298,7 @@ int RunServerCommand(int argc, char** argv) {
     PrintServerUsage(stdout);
     return kExitOk;
   }
-  const ServerCommand* command = nullptr;
-  for (const ServerCommand& c : Commands()) {
-    if (name == c.name) command = &c;
-  }
+  const ServerCommand* command = FindCommand(name);
   if (command == nullptr) {
     return PrintError(label, absl::StrCat("unknown command '", name, "' (try --server ADDR help)"),
                       kExitUsage);
@@ -288,15 +308,7 @@ int RunServerCommand(int argc, char** argv) {
   specs.insert(specs.end(), connection.begin(), connection.end());
   // Positional arguments apart; the rest goes through the flag parser.
   std::vector<std::string> positionals;
-  for (; k < argc; ++k) {
-    const absl::string_view arg = argv[k];
-    if (arg.substr(0, 2) == "--" || arg == "-h") {
-      flag_args.emplace_back(arg);
-      if (TakesValue(specs, arg) && k + 1 < argc) flag_args.emplace_back(argv[++k]);
-    } else {
-      positionals.emplace_back(arg);
-    }
-  }
+  SplitCommandArgs(argc - k, argv + k, specs, &flag_args, &positionals);
   std::vector<char*> parse_argv;
   parse_argv.push_back(const_cast<char*>(command->name));
   for (std::string& a : flag_args) parse_argv.push_back(a.data());

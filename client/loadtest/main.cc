@@ -143,6 +143,178 @@ nlohmann::ordered_json Ratio(const RunReport& plan, const RunReport& floor) {
       {"p99", ratio(static_cast<double>(p.Quantile(0.99)), static_cast<double>(f.Quantile(0.99)))}};
 }
 
+// What `run` does beyond RunOptions: the connections, and --floor's rounds.
+struct RunSettings {
+  RunOptions run;
+  int64_t connections = 1;
+  bool floor = false;
+  int64_t rounds = 1;
+};
+
+// The run flags checked (every error is a usage error).
+absl::StatusOr<RunSettings> ParseRunSettings(const ParsedFlags& flags) {
+  RunSettings settings;
+  RunOptions& run = settings.run;
+  const int modes = flags.Has("speed") + flags.Has("rate") + flags.Has("concurrency");
+  if (modes > 1) {
+    return absl::InvalidArgumentError("--speed, --rate and --concurrency are exclusive");
+  }
+  if (flags.Has("duration") && flags.Has("requests")) {
+    return absl::InvalidArgumentError("--duration and --requests are exclusive");
+  }
+  if (flags.Has("empty") && flags.Has("floor")) {
+    return absl::InvalidArgumentError("--empty and --floor are exclusive");
+  }
+  auto speed = flags.GetDouble("speed", 1);
+  auto rate = flags.GetDouble("rate", 0);
+  auto concurrency = flags.GetInt("concurrency", 1);
+  auto duration = flags.GetDouble("duration", 0);
+  auto requests = flags.GetInt("requests", 0);
+  auto connections = flags.GetInt("connections", 1);
+  auto rounds = flags.GetInt("rounds", 1);
+  auto payload = flags.GetInt("ping-payload", 0);
+  auto max_in_flight = flags.GetInt("max-in-flight", 10000);
+  for (const absl::Status& s :
+       {speed.status(), rate.status(), concurrency.status(), duration.status(), requests.status(),
+        connections.status(), rounds.status(), payload.status(), max_in_flight.status()}) {
+    if (!s.ok()) return absl::InvalidArgumentError(s.message());
+  }
+  if (flags.Has("rate")) {
+    run.mode = RunOptions::Mode::kRate;
+    if (!(*rate > 0)) return absl::InvalidArgumentError("--rate must be > 0");
+  } else if (flags.Has("concurrency")) {
+    run.mode = RunOptions::Mode::kClosed;
+    if (*concurrency < 1 || *concurrency > 100000) {
+      return absl::InvalidArgumentError("--concurrency must be in [1, 100000]");
+    }
+  } else if (!(*speed > 0)) {
+    return absl::InvalidArgumentError("--speed must be > 0");
+  }
+  if (flags.Has("duration") && !(*duration > 0)) {
+    return absl::InvalidArgumentError("--duration must be > 0");
+  }
+  if (flags.Has("requests") && *requests < 1) {
+    return absl::InvalidArgumentError("--requests must be >= 1");
+  }
+  if (*connections < 1 || *connections > 1024) {
+    return absl::InvalidArgumentError("--connections must be in [1, 1024]");
+  }
+  if (*rounds < 1 || *rounds > 1000)
+    return absl::InvalidArgumentError("--rounds must be in [1, 1000]");
+  if (*payload < 0 || *payload > (1 << 20)) {
+    return absl::InvalidArgumentError("--ping-payload must be in [0, 1048576]");
+  }
+  if (*max_in_flight < 1) return absl::InvalidArgumentError("--max-in-flight must be >= 1");
+  run.speed = *speed;
+  run.rate = *rate;
+  run.concurrency = static_cast<int>(*concurrency);
+  run.duration_s = *duration;
+  run.requests = *requests;
+  run.empty = flags.Has("empty");
+  run.ping_payload_bytes = static_cast<int>(*payload);
+  run.ping_via_pool = flags.Has("ping-via-pool");
+  run.max_in_flight = *max_in_flight;
+  run.progress = !flags.Has("quiet");
+  settings.connections = *connections;
+  settings.floor = flags.Has("floor");
+  settings.rounds = *rounds;
+  return settings;
+}
+
+// The replay's maps registered (not measured), binding the requests to them.
+absl::Status RegisterReplayMaps(Client& client, Replay* replay) {
+  for (size_t m = 0; m < replay->maps.size(); ++m) {
+    auto registered = client.RegisterMap(replay->maps[m]);
+    if (!registered.ok()) {
+      return absl::UnknownError(absl::StrCat("registering the replay's map ", m, " ('",
+                                             replay->maps[m].map().name(),
+                                             "'): ", registered.status().ToString()));
+    }
+    BindMapId(replay, static_cast<int>(m), registered->map_id());
+    std::fprintf(stderr, "dpnav-loadtest: map '%s' registered as %s\n",
+                 replay->maps[m].map().name().c_str(), registered->map_id().c_str());
+  }
+  return absl::OkStatus();
+}
+
+struct RunReports {
+  RunReport plan;
+  RunReport floor;  // With --floor only.
+};
+
+// The load (and with --floor, the same load of Ping), round after round.
+absl::StatusOr<RunReports> RunRounds(Client& client, const std::vector<ReplayRequest>& requests,
+                                     const RunSettings& settings) {
+  const RunOptions& run = settings.run;
+  RunReports reports;
+  for (int64_t round = 0; round < (settings.floor ? settings.rounds : 1); ++round) {
+    RunOptions phase = run;
+    phase.label = run.empty ? "empty" : "plan";
+    auto r = RunLoad(client, requests, phase);
+    if (!r.ok()) return r.status();
+    if (round == 0) {
+      reports.plan = *std::move(r);
+    } else {
+      reports.plan.Merge(*r);
+    }
+    if (!settings.floor) break;
+    phase.empty = true;
+    phase.label = "floor";
+    auto f = RunLoad(client, requests, phase);
+    if (!f.ok()) return f.status();
+    if (round == 0) {
+      reports.floor = *std::move(f);
+    } else {
+      reports.floor.Merge(*f);
+    }
+  }
+  return reports;
+}
+
+void PrintReports(const RunSettings& settings, const std::string& target,
+                  const RunReports& reports) {
+  const RunOptions& run = settings.run;
+  std::string mode_text = run.mode == RunOptions::Mode::kClosed
+                              ? absl::StrCat("closed loop, concurrency ", run.concurrency)
+                          : run.mode == RunOptions::Mode::kRate
+                              ? absl::StrCat("open loop at ", run.rate, " req/s")
+                              : absl::StrCat("recorded timing x", run.speed);
+  std::printf("dpnav-loadtest: %s, %lld connection(s), target %s%s\n", mode_text.c_str(),
+              static_cast<long long>(settings.connections), target.c_str(),
+              run.empty ? " (empty RPC: Ping)" : "");
+  std::printf("%s", ReportText(reports.plan).c_str());
+  if (settings.floor) {
+    std::printf("\nfloor (Ping, same mode, alternating %lld round(s)):\n%s",
+                static_cast<long long>(settings.rounds), ReportText(reports.floor).c_str());
+    nlohmann::ordered_json ratio = Ratio(reports.plan, reports.floor);
+    std::printf("plan / floor: throughput %s, p50 %s, p99 %s\n", ratio["throughput"].dump().c_str(),
+                ratio["p50"].dump().c_str(), ratio["p99"].dump().c_str());
+  }
+  std::fflush(stdout);
+}
+
+absl::Status WriteJsonReport(const std::string& json_path, const RunSettings& settings,
+                             const std::string& target, const RunReports& reports) {
+  const RunOptions& run = settings.run;
+  nlohmann::ordered_json j = ReportJson(reports.plan);
+  j["target"] = target;
+  j["connections"] = settings.connections;
+  if (run.mode == RunOptions::Mode::kClosed) j["concurrency"] = run.concurrency;
+  if (run.mode == RunOptions::Mode::kRate) j["rate"] = run.rate;
+  if (run.mode == RunOptions::Mode::kReplay) j["speed"] = run.speed;
+  j["empty_rpc"] = run.empty;
+  if (settings.floor) {
+    j["rounds"] = settings.rounds;
+    j["floor"] = ReportJson(reports.floor);
+    j["floor_ratio"] = Ratio(reports.plan, reports.floor);
+  }
+  std::ofstream out(json_path);
+  out << cli::JsonText(j) << "\n";
+  out.close();
+  if (!out) return absl::UnknownError(absl::StrCat("cannot write ", json_path));
+  return absl::OkStatus();
+}
+
 int RunRun(int argc, char** argv) {
   constexpr char kName[] = "dpnav-loadtest run";
   auto flags = ParsedFlags::Parse(argc, argv, 2, RunSpecs());
@@ -155,68 +327,8 @@ int RunRun(int argc, char** argv) {
   if (!target.ok()) return PrintError(kName, target.status().message(), kExitUsage);
   auto replay_path = flags->GetRequired("replay");
   if (!replay_path.ok()) return PrintError(kName, replay_path.status().message(), kExitUsage);
-
-  RunOptions run;
-  const int modes = flags->Has("speed") + flags->Has("rate") + flags->Has("concurrency");
-  if (modes > 1) {
-    return PrintError(kName, "--speed, --rate and --concurrency are exclusive", kExitUsage);
-  }
-  if (flags->Has("duration") && flags->Has("requests")) {
-    return PrintError(kName, "--duration and --requests are exclusive", kExitUsage);
-  }
-  if (flags->Has("empty") && flags->Has("floor")) {
-    return PrintError(kName, "--empty and --floor are exclusive", kExitUsage);
-  }
-  auto speed = flags->GetDouble("speed", 1);
-  auto rate = flags->GetDouble("rate", 0);
-  auto concurrency = flags->GetInt("concurrency", 1);
-  auto duration = flags->GetDouble("duration", 0);
-  auto requests = flags->GetInt("requests", 0);
-  auto connections = flags->GetInt("connections", 1);
-  auto rounds = flags->GetInt("rounds", 1);
-  auto payload = flags->GetInt("ping-payload", 0);
-  auto max_in_flight = flags->GetInt("max-in-flight", 10000);
-  for (const absl::Status& s :
-       {speed.status(), rate.status(), concurrency.status(), duration.status(), requests.status(),
-        connections.status(), rounds.status(), payload.status(), max_in_flight.status()}) {
-    if (!s.ok()) return PrintError(kName, s.message(), kExitUsage);
-  }
-  if (flags->Has("rate")) {
-    run.mode = RunOptions::Mode::kRate;
-    if (!(*rate > 0)) return PrintError(kName, "--rate must be > 0", kExitUsage);
-  } else if (flags->Has("concurrency")) {
-    run.mode = RunOptions::Mode::kClosed;
-    if (*concurrency < 1 || *concurrency > 100000) {
-      return PrintError(kName, "--concurrency must be in [1, 100000]", kExitUsage);
-    }
-  } else if (!(*speed > 0)) {
-    return PrintError(kName, "--speed must be > 0", kExitUsage);
-  }
-  if (flags->Has("duration") && !(*duration > 0)) {
-    return PrintError(kName, "--duration must be > 0", kExitUsage);
-  }
-  if (flags->Has("requests") && *requests < 1) {
-    return PrintError(kName, "--requests must be >= 1", kExitUsage);
-  }
-  if (*connections < 1 || *connections > 1024) {
-    return PrintError(kName, "--connections must be in [1, 1024]", kExitUsage);
-  }
-  if (*rounds < 1 || *rounds > 1000)
-    return PrintError(kName, "--rounds must be in [1, 1000]", kExitUsage);
-  if (*payload < 0 || *payload > (1 << 20)) {
-    return PrintError(kName, "--ping-payload must be in [0, 1048576]", kExitUsage);
-  }
-  if (*max_in_flight < 1) return PrintError(kName, "--max-in-flight must be >= 1", kExitUsage);
-  run.speed = *speed;
-  run.rate = *rate;
-  run.concurrency = static_cast<int>(*concurrency);
-  run.duration_s = *duration;
-  run.requests = *requests;
-  run.empty = flags->Has("empty");
-  run.ping_payload_bytes = static_cast<int>(*payload);
-  run.ping_via_pool = flags->Has("ping-via-pool");
-  run.max_in_flight = *max_in_flight;
-  run.progress = !flags->Has("quiet");
+  absl::StatusOr<RunSettings> settings = ParseRunSettings(*flags);
+  if (!settings.ok()) return PrintError(kName, settings.status().message(), kExitUsage);
 
   auto client_options = cli::ConnectionOptions(*flags, *target);
   if (!client_options.ok()) {
@@ -225,7 +337,7 @@ int RunRun(int argc, char** argv) {
                           ? kExitUsage
                           : kExitError);
   }
-  client_options->channels = static_cast<int>(*connections);
+  client_options->channels = static_cast<int>(settings->connections);
   client_options->wait_for_ready = flags->Has("wait-for-ready");
   if (flags->Has("no-retry")) {
     client_options->retry.max_attempts = 1;
@@ -239,86 +351,21 @@ int RunRun(int argc, char** argv) {
     std::fprintf(stderr, "dpnav-loadtest: warning: %s ends inside a record (ignored)\n",
                  replay_path->c_str());
   }
-  if (replay->requests.empty() && !run.empty) {
+  if (replay->requests.empty() && !settings->run.empty) {
     return PrintError(kName, absl::StrCat(*replay_path, " holds no requests"), kExitError);
   }
   auto client = Client::Create(*client_options);
   if (!client.ok()) return PrintError(kName, client.status(), kExitUsage);
-
-  // The replay's maps first (not measured), binding the requests to them.
-  for (size_t m = 0; m < replay->maps.size(); ++m) {
-    auto registered = (*client)->RegisterMap(replay->maps[m]);
-    if (!registered.ok()) {
-      return PrintError(
-          kName,
-          absl::StrCat("registering the replay's map ", m, " ('", replay->maps[m].map().name(),
-                       "'): ", registered.status().ToString()),
-          kExitError);
-    }
-    BindMapId(&*replay, static_cast<int>(m), registered->map_id());
-    std::fprintf(stderr, "dpnav-loadtest: map '%s' registered as %s\n",
-                 replay->maps[m].map().name().c_str(), registered->map_id().c_str());
+  if (absl::Status s = RegisterReplayMaps(**client, &*replay); !s.ok()) {
+    return PrintError(kName, s.message(), kExitError);
   }
 
-  const bool floor = flags->Has("floor");
-  RunReport plan_report, floor_report;
-  for (int64_t round = 0; round < (floor ? *rounds : 1); ++round) {
-    RunOptions phase = run;
-    phase.label = run.empty ? "empty" : "plan";
-    auto r = RunLoad(**client, replay->requests, phase);
-    if (!r.ok()) return PrintError(kName, r.status(), kExitUsage);
-    if (round == 0) {
-      plan_report = *std::move(r);
-    } else {
-      plan_report.Merge(*r);
-    }
-    if (!floor) break;
-    phase.empty = true;
-    phase.label = "floor";
-    auto f = RunLoad(**client, replay->requests, phase);
-    if (!f.ok()) return PrintError(kName, f.status(), kExitUsage);
-    if (round == 0) {
-      floor_report = *std::move(f);
-    } else {
-      floor_report.Merge(*f);
-    }
-  }
-
-  std::string mode_text = run.mode == RunOptions::Mode::kClosed
-                              ? absl::StrCat("closed loop, concurrency ", run.concurrency)
-                          : run.mode == RunOptions::Mode::kRate
-                              ? absl::StrCat("open loop at ", run.rate, " req/s")
-                              : absl::StrCat("recorded timing x", run.speed);
-  std::printf("dpnav-loadtest: %s, %lld connection(s), target %s%s\n", mode_text.c_str(),
-              static_cast<long long>(*connections), target->c_str(),
-              run.empty ? " (empty RPC: Ping)" : "");
-  std::printf("%s", ReportText(plan_report).c_str());
-  if (floor) {
-    std::printf("\nfloor (Ping, same mode, alternating %lld round(s)):\n%s",
-                static_cast<long long>(*rounds), ReportText(floor_report).c_str());
-    nlohmann::ordered_json ratio = Ratio(plan_report, floor_report);
-    std::printf("plan / floor: throughput %s, p50 %s, p99 %s\n", ratio["throughput"].dump().c_str(),
-                ratio["p50"].dump().c_str(), ratio["p99"].dump().c_str());
-  }
-  std::fflush(stdout);
-
+  auto reports = RunRounds(**client, replay->requests, *settings);
+  if (!reports.ok()) return PrintError(kName, reports.status(), kExitUsage);
+  PrintReports(*settings, *target, *reports);
   if (auto json_path = flags->Get("json")) {
-    nlohmann::ordered_json j = ReportJson(plan_report);
-    j["target"] = *target;
-    j["connections"] = *connections;
-    if (run.mode == RunOptions::Mode::kClosed) j["concurrency"] = run.concurrency;
-    if (run.mode == RunOptions::Mode::kRate) j["rate"] = run.rate;
-    if (run.mode == RunOptions::Mode::kReplay) j["speed"] = run.speed;
-    j["empty_rpc"] = run.empty;
-    if (floor) {
-      j["rounds"] = *rounds;
-      j["floor"] = ReportJson(floor_report);
-      j["floor_ratio"] = Ratio(plan_report, floor_report);
-    }
-    std::ofstream out(*json_path);
-    out << cli::JsonText(j) << "\n";
-    out.close();
-    if (!out) return PrintError(kName, absl::StrCat("cannot write ", *json_path), kExitError);
+    absl::Status written = WriteJsonReport(*json_path, *settings, *target, *reports);
+    if (!written.ok()) return PrintError(kName, written.message(), kExitError);
   }
   return kExitOk;
 }
