@@ -155,6 +155,34 @@ bool WritePortFile(const std::string& path, int port) {
   return std::rename(tmp.c_str(), path.c_str()) == 0;
 }
 
+// The server's options from the parsed flags.
+dpnav::server::ServerOptions ServerOptionsFromFlags() {
+  dpnav::server::ServerOptions o;
+  o.listen = absl::GetFlag(FLAGS_listen);
+  o.port = absl::GetFlag(FLAGS_port);
+  o.map_store = absl::GetFlag(FLAGS_map_store);
+  o.cache_bytes = absl::GetFlag(FLAGS_cache_bytes).bytes;
+  o.workers = absl::GetFlag(FLAGS_workers);
+  o.queue = static_cast<size_t>(std::max(0, absl::GetFlag(FLAGS_queue)));
+  o.admin_workers = absl::GetFlag(FLAGS_admin_workers);
+  o.shutdown_grace = absl::GetFlag(FLAGS_shutdown_grace);
+  const int metrics_port = absl::GetFlag(FLAGS_metrics_port);
+  o.metrics_port = metrics_port == 0 ? -1 : metrics_port;
+  o.record_path = absl::GetFlag(FLAGS_record);
+  o.max_batch = absl::GetFlag(FLAGS_max_batch);
+  o.max_concurrent_streams = std::max(1, absl::GetFlag(FLAGS_max_concurrent_streams));
+  o.max_message_bytes =
+      static_cast<int>(std::min<uint64_t>(absl::GetFlag(FLAGS_max_message_bytes).bytes, INT32_MAX));
+  o.max_map_cells = absl::GetFlag(FLAGS_max_map_cells);
+  o.max_path_points = static_cast<size_t>(std::max(2, absl::GetFlag(FLAGS_max_path_points)));
+  o.auth_token = absl::GetFlag(FLAGS_auth_token);
+  o.auth_all_rpcs = absl::GetFlag(FLAGS_auth_all_rpcs);
+  o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
+  o.tls_key = absl::GetFlag(FLAGS_tls_key);
+  o.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -192,30 +220,7 @@ int main(int argc, char** argv) {
   }
   spdlog::set_level(level);
 
-  dpnav::server::ServerOptions o;
-  o.listen = absl::GetFlag(FLAGS_listen);
-  o.port = absl::GetFlag(FLAGS_port);
-  o.map_store = absl::GetFlag(FLAGS_map_store);
-  o.cache_bytes = absl::GetFlag(FLAGS_cache_bytes).bytes;
-  o.workers = absl::GetFlag(FLAGS_workers);
-  o.queue = static_cast<size_t>(std::max(0, absl::GetFlag(FLAGS_queue)));
-  o.admin_workers = absl::GetFlag(FLAGS_admin_workers);
-  o.shutdown_grace = absl::GetFlag(FLAGS_shutdown_grace);
-  const int metrics_port = absl::GetFlag(FLAGS_metrics_port);
-  o.metrics_port = metrics_port == 0 ? -1 : metrics_port;
-  o.record_path = absl::GetFlag(FLAGS_record);
-  o.max_batch = absl::GetFlag(FLAGS_max_batch);
-  o.max_concurrent_streams = std::max(1, absl::GetFlag(FLAGS_max_concurrent_streams));
-  o.max_message_bytes =
-      static_cast<int>(std::min<uint64_t>(absl::GetFlag(FLAGS_max_message_bytes).bytes, INT32_MAX));
-  o.max_map_cells = absl::GetFlag(FLAGS_max_map_cells);
-  o.max_path_points = static_cast<size_t>(std::max(2, absl::GetFlag(FLAGS_max_path_points)));
-  o.auth_token = absl::GetFlag(FLAGS_auth_token);
-  o.auth_all_rpcs = absl::GetFlag(FLAGS_auth_all_rpcs);
-  o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
-  o.tls_key = absl::GetFlag(FLAGS_tls_key);
-  o.tls_client_ca = absl::GetFlag(FLAGS_tls_client_ca);
-
+  const dpnav::server::ServerOptions o = ServerOptionsFromFlags();
   dpnav::server::Server server(o);
   if (absl::Status s = server.Listen(); !s.ok()) {
     spdlog::critical("cannot start: {}", s.ToString());

@@ -91,10 +91,10 @@ absl::Status CheckRenderPath(const v1::RenderPathRequest& r) {
   return absl::OkStatus();
 }
 
-grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRequest& request,
-                             const StopCondition& stop, Metrics* metrics,
-                             v1::RenderPathResponse* response) {
-  const absl::Time started = absl::Now();
+namespace {
+
+// The paths the request asks to draw, and how.
+PictureRequest PictureRequestFor(const v1::RenderPathRequest& request) {
   PictureRequest picture;
   picture.start = Vec2(request.start().x(), request.start().y());
   picture.goal = Vec2(request.goal().x(), request.goal().y());
@@ -107,6 +107,27 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
                                      ? static_cast<int>(kRenderDefaultIterationsDrawn)
                                      : static_cast<int>(request.iterations_drawn());
   picture.units = request.units();
+  return picture;
+}
+
+RenderOptions RenderOptionsFor(const v1::RenderPathRequest& request) {
+  RenderOptions options;
+  options.size_px = request.size_px() == 0 ? static_cast<int>(kRenderDefaultSizePx)
+                                           : ClampToInt(request.size_px());
+  options.y_axis = request.y_down() ? YAxis::kDown : YAxis::kUp;
+  options.draw_skeleton = !request.has_show_skeleton() || request.show_skeleton();
+  options.draw_skeleton_vertices = !request.has_show_vertices() || request.show_vertices();
+  options.units = request.units();
+  return options;
+}
+
+}  // namespace
+
+grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRequest& request,
+                             const StopCondition& stop, Metrics* metrics,
+                             v1::RenderPathResponse* response) {
+  const absl::Time started = absl::Now();
+  const PictureRequest picture = PictureRequestFor(request);
   absl::StatusOr<PicturePaths> planned = PlanPicturePaths(prepared, picture, stop);
   if (!planned.ok()) return ToGrpcStatus(planned.status());
 
@@ -150,14 +171,7 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
   input.start = picture.start;
   input.goal = picture.goal;
   input.title = request.title();
-  RenderOptions options;
-  options.size_px = request.size_px() == 0 ? static_cast<int>(kRenderDefaultSizePx)
-                                           : ClampToInt(request.size_px());
-  options.y_axis = request.y_down() ? YAxis::kDown : YAxis::kUp;
-  options.draw_skeleton = !request.has_show_skeleton() || request.show_skeleton();
-  options.draw_skeleton_vertices = !request.has_show_vertices() || request.show_vertices();
-  options.units = request.units();
-  absl::StatusOr<std::string> svg = RenderSvg(input, options);
+  absl::StatusOr<std::string> svg = RenderSvg(input, RenderOptionsFor(request));
   if (!svg.ok()) return ToGrpcStatus(svg.status());
 
   if (request.format() == v1::IMAGE_FORMAT_PNG) {

@@ -77,6 +77,34 @@ absl::Status CheckOptions(const ServerOptions& o) {
   return absl::OkStatus();
 }
 
+// The service's dependencies that come from the options alone (auth and
+// limits); Listen() adds the registry, pools, metrics and recorder.
+PlannerService::Deps DepsFromOptions(const ServerOptions& o) {
+  PlannerService::Deps deps;
+  deps.auth_token = o.auth_token;
+  deps.auth_all_rpcs = o.auth_all_rpcs;
+  deps.limits.max_batch = o.max_batch;
+  deps.limits.max_path_points = o.max_path_points;
+  deps.limits.map.max_cells = o.max_map_cells;
+  return deps;
+}
+
+// The gRPC server on `address` with `services`, health checking and
+// reflection, started; *port gets the bound port (0 when binding failed).
+std::unique_ptr<grpc::Server> BuildGrpcServer(const ServerOptions& o, const std::string& address,
+                                              const std::shared_ptr<grpc::ServerCredentials>& creds,
+                                              const std::vector<grpc::Service*>& services,
+                                              int* port) {
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(address, creds, port);
+  for (grpc::Service* service : services) builder.RegisterService(service);
+  builder.SetMaxReceiveMessageSize(o.max_message_bytes);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, o.max_concurrent_streams);
+  return builder.BuildAndStart();
+}
+
 }  // namespace
 
 std::string ListenAddress(const std::string& host, int port) {
@@ -119,34 +147,22 @@ absl::Status Server::Listen() {
   admin_pool_ = std::make_unique<WorkerPool>("admin", std::max(1, options_.admin_workers),
                                              options_.admin_queue);
 
-  PlannerService::Deps deps;
+  PlannerService::Deps deps = DepsFromOptions(options_);
   deps.registry = registry_.get();
   deps.plan_pool = plan_pool_.get();
   deps.admin_pool = admin_pool_.get();
   deps.metrics = &metrics_;
   deps.recorder = recorder_.get();
-  deps.auth_token = options_.auth_token;
-  deps.auth_all_rpcs = options_.auth_all_rpcs;
-  deps.limits.max_batch = options_.max_batch;
-  deps.limits.max_path_points = options_.max_path_points;
-  deps.limits.map.max_cells = options_.max_map_cells;
   service_ = std::make_unique<PlannerService>(std::move(deps));
 
-  grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  grpc::ServerBuilder builder;
-  const std::string address = ListenAddress(options_.listen, options_.port);
-  builder.AddListeningPort(address, *creds, &port_);
-  builder.RegisterService(service_.get());
   // gRPC's plugin serves reflection v1alpha; v1 is ours (see reflection_v1.h).
   reflection_v1_ = std::make_unique<ReflectionV1Service>(
       std::vector<std::string>{v1::PathPlanner::service_full_name(), "grpc.health.v1.Health",
                                grpc::reflection::v1::ServerReflection::service_full_name(),
                                "grpc.reflection.v1alpha.ServerReflection"});
-  builder.RegisterService(reflection_v1_.get());
-  builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
-  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, options_.max_concurrent_streams);
-  grpc_server_ = builder.BuildAndStart();
+  const std::string address = ListenAddress(options_.listen, options_.port);
+  grpc_server_ =
+      BuildGrpcServer(options_, address, *creds, {service_.get(), reflection_v1_.get()}, &port_);
   if (!grpc_server_ || port_ == 0) {
     grpc_server_.reset();
     return absl::UnavailableError(
