@@ -120,13 +120,25 @@ std::vector<Interval> ReservationTable::SafeIntervals(const Vec2& v, double radi
   return safe;
 }
 
+void ReservationTable::NearMove(const Vec2& p, const Vec2& q, double dur, double s_min,
+                                double s_max, std::vector<int>* near) {
+  near->clear();
+  ForNear(p, q, [&](int id) {
+    const TimedSegment& seg = segments_[id];
+    if (seg.t1 >= s_min && seg.t0 <= s_max + dur) near->push_back(id);
+  });
+}
+
 double ReservationTable::EarliestDeparture(const Vec2& p, const Vec2& q, double dur, double radius,
                                            double s_min, double s_max) {
   std::vector<int> near;
-  ForNear(p, q, [&](int id) {
-    const TimedSegment& seg = segments_[id];
-    if (seg.t1 >= s_min && seg.t0 <= s_max + dur) near.push_back(id);
-  });
+  NearMove(p, q, dur, s_min, s_max, &near);
+  return EarliestDepartureAmong(near, p, q, dur, radius, s_min, s_max);
+}
+
+double ReservationTable::EarliestDepartureAmong(const std::vector<int>& near, const Vec2& p,
+                                                const Vec2& q, double dur, double radius,
+                                                double s_min, double s_max) const {
   double s = s_min;
   // Blocked departures against one segment form an interval, and s only
   // grows, so each segment is skipped at most once.
@@ -221,11 +233,13 @@ SearchResult SearchRobot(const Roadmap& roadmap, const RobotSearch& search, Rese
       return SearchResult::kExhausted;
     }
     const Vec2 pv = roadmap.node(cur.node);
+    std::vector<int> near;
     for (const Roadmap::Edge& e : roadmap.edges(cur.node)) {
       if (h[e.to] == kForever) continue;
       const double dur = e.length / search.speed;
       const Vec2 pu = roadmap.node(e.to);
       const std::vector<Interval>& ivs = intervals_of(e.to);
+      bool looked_up = false;
       for (size_t j = 0; j < ivs.size(); ++j) {
         const Interval J = ivs[j];
         if (J.hi < cur.g + dur) continue;
@@ -233,7 +247,13 @@ SearchResult SearchRobot(const Roadmap& roadmap, const RobotSearch& search, Rese
         const double dmin = std::max(cur.g, J.lo - dur);
         const double dmax = std::min(here.hi, J.hi - dur);
         if (dmin > dmax) continue;
-        const double dep = table.EarliestDeparture(pv, pu, dur, search.radius, dmin, dmax);
+        if (!looked_up) {
+          // Every window of this move lies in [cur.g, here.hi].
+          table.NearMove(pv, pu, dur, cur.g, here.hi, &near);
+          looked_up = true;
+        }
+        const double dep =
+            table.EarliestDepartureAmong(near, pv, pu, dur, search.radius, dmin, dmax);
         if (dep == kForever) continue;
         const double arr = dep + dur;
         auto [it, inserted] = index.try_emplace(key(e.to, static_cast<int>(j)), states.size());

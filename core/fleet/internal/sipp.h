@@ -43,6 +43,14 @@ class ReservationTable {
   // departures against one linear motion is an interval).
   double EarliestDeparture(const Vec2& p, const Vec2& q, double dur, double radius, double s_min,
                            double s_max);
+  // The same in two steps, so that one move tried for several arrival
+  // intervals looks the segments up once: the reserved segments near p-q
+  // that may meet a departure in [s_min, s_max], then the earliest departure
+  // among them for a window inside that one.
+  void NearMove(const Vec2& p, const Vec2& q, double dur, double s_min, double s_max,
+                std::vector<int>* near);
+  double EarliestDepartureAmong(const std::vector<int>& near, const Vec2& p, const Vec2& q,
+                                double dur, double radius, double s_min, double s_max) const;
 
  private:
   // Calls f(segment index) for every reserved segment that may come within
