@@ -21,6 +21,7 @@ add_library(dpnav_server_lib STATIC
   map_store.cc
   metrics.cc
   metrics_http.cc
+  plan_orders.cc
   planner_service.cc
   render_handler.cc
   request_recorder.cc

@@ -10,6 +10,7 @@
 #include "core/planning/planner.h"
 #include "google/protobuf/arena.h"
 #include "grpcpp/support/message_allocator.h"
+#include "server/plan_orders.h"
 #include "server/render_handler.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
@@ -361,6 +362,15 @@ void PlannerService::RunPlanJob(Call* call, const PlanJob& job) {
 
 void PlannerService::RunPlanPath(Call* call, const v1::PlanPathRequest* request,
                                  v1::PlanPathResponse* response) {
+  if (HasOrderFields(*request)) {  // Waypoints, headings, times: server/plan_orders.cc.
+    const int64_t queue_us = absl::ToInt64Microseconds(absl::Now() - call->arrival());
+    const StopCondition stop = call->Stop();
+    auto prepared =
+        deps_.registry->Acquire(request->map_id(), RobotRadiusOf(request->options()), stop);
+    if (!prepared.ok()) return call->Reply(ToGrpcStatus(prepared.status()));
+    return call->Reply(
+        PlanOrderOnMap(**prepared, *request, stop, queue_us, deps_.metrics, response));
+  }
   RunPlanJob(call,
              PlanJob{request->map_id(), request->options(), 1, /*batch=*/false,
                      [request](int) {

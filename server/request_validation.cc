@@ -8,6 +8,7 @@
 #include "core/planning/planner_registry.h"
 #include "core/planning/status_macros.h"
 #include "server/map_codec.h"
+#include "server/plan_orders.h"
 #include "server/status_mapping.h"
 
 namespace dpnav::server {
@@ -87,6 +88,7 @@ absl::Status CheckPlanPath(const v1::PlanPathRequest& r) {
   DPNAV_RETURN_IF_ERROR(CheckMapId(r.map_id()));
   DPNAV_RETURN_IF_ERROR(CheckPoint(r.start(), "start"));
   DPNAV_RETURN_IF_ERROR(CheckPoint(r.goal(), "goal"));
+  DPNAV_RETURN_IF_ERROR(CheckOrderFields(r));
   return CheckPlanOptions(r.options());
 }
 

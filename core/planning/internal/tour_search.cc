@@ -257,19 +257,24 @@ Polyline Reconstruct(const Layout& l, const TourSearch& search, uint64_t last,
   return path;
 }
 
-// Cuts the path at the point where it passes the last of `regions`.
+// Cuts the path where it passes the last of `regions` (the greedy in-order
+// walk of RegionsPassedInOrder: the path may cross the goal's region before
+// it has passed the waypoints).
 void CutAtLastPass(const std::vector<DeviationRegion>& regions, Polyline* path) {
-  std::vector<Vec2> passes;
-  if (RegionsPassedInOrder(*path, regions, &passes) != static_cast<int>(regions.size())) return;
-  const Vec2 end = passes.back();
-  for (size_t i = 1; i < path->size(); ++i) {
-    const Vec2 a = (*path)[i - 1], b = (*path)[i];
-    const auto in = SegmentInRegion(a, b, regions.back());
-    if (!in.has_value()) continue;
-    if (((a + in->first * (b - a)) - end).norm() <= 1e-12 * (1 + end.norm())) {
-      path->resize(i + 1);
-      path->back() = end;
-      return;
+  size_t k = 0;
+  for (size_t i = 0; i + 1 < path->size(); ++i) {
+    const Vec2 a = (*path)[i], b = (*path)[i + 1];
+    double t = 0;
+    while (k < regions.size()) {
+      const auto in = SegmentInRegion(a, b, regions[k]);
+      if (!in.has_value() || in->second < t) break;
+      t = std::max(t, in->first);
+      if (++k == regions.size()) {
+        path->resize(i + 2);
+        path->back() = a + t * (b - a);
+        if (t == 0) path->pop_back();
+        return;
+      }
     }
   }
 }

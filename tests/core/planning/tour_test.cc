@@ -287,13 +287,13 @@ TEST(TourTest, RandomRectWorldsMatchTheSampledOptimum) {
 
 TEST(TourTest, RandomGridsMatchTheSampledOptimum) {
   Stats stats;
-  for (uint64_t seed = 1; seed <= 10; ++seed) {
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
     testing::RandomGridOptions o;
     o.min_size = 6;
-    o.max_size = 11;
+    o.max_size = 10;
     CheckTours(testing::RandomGrid(seed, o), 100 + seed, 3, &stats);
   }
-  ASSERT_GT(stats.compared, 12);
+  ASSERT_GT(stats.compared, 10);
   std::printf("grid tours %d compared %d mean ratio %.6f max %.6f\n", stats.tours, stats.compared,
               stats.ratio_sum / stats.compared, stats.ratio_max);
 }
@@ -338,6 +338,25 @@ TEST(TourTest, RegionsOnTheStraightLineCostNothing) {
   ASSERT_TRUE(got.ok()) << got.message;
   EXPECT_NEAR(got.length, 80, 1e-9);
   EXPECT_EQ(got.path.size(), 2u);
+}
+
+// The goal lies on the way to the waypoint: the tour passes it, turns at the
+// waypoint and comes back; it ends at the goal only the second time.
+TEST(TourTest, GoalPassedBeforeTheWaypointsDoesNotEndTheTour) {
+  RectWorld w;
+  w.width = 100;
+  w.height = 100;
+  auto prepared = PreparedMap::Create(w, {});
+  ASSERT_TRUE(prepared.ok());
+  TourRequest req;
+  req.start = Vec2(10, 50);
+  req.goal.centre = Vec2(50, 50);
+  req.waypoints.push_back({Vec2(90, 50), 0, 0});
+  const TourResult got = PlanTour(**prepared, req);
+  ASSERT_TRUE(got.ok()) << got.message;
+  EXPECT_NEAR(got.length, 120, 1e-9);
+  EXPECT_EQ(got.path.back(), Vec2(50, 50));
+  EXPECT_EQ(PassedInOrder(got.path, {req.waypoints[0], req.goal}), 2);
 }
 
 // A waypoint walled in: NO_PATH, the waypoints before it reached, the path

@@ -1,0 +1,147 @@
+#include "server/plan_orders.h"
+
+#include <cmath>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "core/planning/path_clearance.h"
+#include "core/planning/path_timing.h"
+#include "server/planner_service.h"
+#include "server/request_validation.h"
+#include "server/status_mapping.h"
+#include "server/untrusted_text.h"
+
+namespace dpnav::server {
+namespace {
+
+DeviationRegion ToRegion(const v1::Waypoint& w) {
+  DeviationRegion r;
+  r.centre = Vec2(w.position().x(), w.position().y());
+  if (w.deviation_x() > 0 || w.deviation_y() > 0) {
+    r.rx = w.deviation_x();
+    r.ry = w.deviation_y();
+  } else {
+    r.rx = r.ry = w.allowed_deviation();
+  }
+  return r;
+}
+
+absl::Status CheckWaypoint(const v1::Waypoint& w, const std::string& what) {
+  const double values[] = {w.position().x(), w.position().y(), w.allowed_deviation(),
+                           w.deviation_x(), w.deviation_y()};
+  for (double v : values) {
+    if (!std::isfinite(v)) return absl::InvalidArgumentError(absl::StrCat(what, " is not finite"));
+  }
+  if (w.allowed_deviation() < 0 || w.deviation_x() < 0 || w.deviation_y() < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(what, ": deviations must be >= 0"));
+  }
+  if ((w.deviation_x() > 0) != (w.deviation_y() > 0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(what, ": deviation_x and deviation_y must both be 0 or both > 0"));
+  }
+  return absl::OkStatus();
+}
+
+void SetPoint(const Vec2& p, v1::Point* out) {
+  out->set_x(p.x());
+  out->set_y(p.y());
+}
+
+void FillTour(const TourResult& r, int64_t queue_us, v1::PlanPathResponse* out) {
+  out->set_outcome(ToProtoOutcome(r.outcome));
+  out->set_message(EscapeUntrusted(r.message));
+  for (const Vec2& p : r.path) SetPoint(p, out->add_path());
+  out->set_length(r.length);
+  out->set_queue_us(queue_us);
+  out->set_plan_us(static_cast<int64_t>(r.total_us));
+  out->set_waypoints_reached(r.reached);
+  if (!r.pass_points.empty()) SetPoint(r.pass_points.back(), out->mutable_goal_used());
+  out->mutable_counters()->set_graph_vertices(r.counters.graph_vertices);
+  out->mutable_counters()->set_expanded_nodes(r.counters.expanded_nodes);
+  out->mutable_counters()->set_collision_checks(r.counters.collision_checks);
+}
+
+// Headings, times and clearance of the path in `out`.
+void Annotate(const PreparedMap& prepared, const v1::PlanPathRequest& request,
+              v1::PlanPathResponse* out) {
+  Polyline path;
+  for (const v1::Point& p : out->path()) path.emplace_back(p.x(), p.y());
+  if (path.empty()) return;
+  const double goal_heading = request.has_goal_heading() ? request.goal_heading() : std::nan("");
+  for (double h : PathHeadings(path, goal_heading)) out->add_headings(h);
+  if (request.speed() > 0) {
+    auto timing = TimePath(path, request.speed(), request.acceleration());
+    if (timing.ok()) {
+      for (double t : timing->arrival_s) out->add_arrival_s(t);
+      out->set_eta_s(timing->eta_s);
+    }
+  }
+  const PathClearance c = MinClearance(prepared.map(), path);
+  out->set_min_clearance(c.clearance);
+  SetPoint(c.where, out->mutable_min_clearance_at());
+}
+
+}  // namespace
+
+bool HasOrderFields(const v1::PlanPathRequest& r) {
+  return r.waypoints_size() > 0 || r.has_goal_heading() || r.speed() != 0 ||
+         r.acceleration() != 0 || r.has_goal_region();
+}
+
+absl::Status CheckOrderFields(const v1::PlanPathRequest& r) {
+  if (static_cast<size_t>(r.waypoints_size()) > kMaxTourWaypoints) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("at most ", kMaxTourWaypoints, " waypoints (got ", r.waypoints_size(), ")"));
+  }
+  for (int k = 0; k < r.waypoints_size(); ++k) {
+    if (absl::Status s = CheckWaypoint(r.waypoints(k), absl::StrCat("waypoints[", k, "]"));
+        !s.ok()) {
+      return s;
+    }
+  }
+  if (r.has_goal_region()) {
+    if (absl::Status s = CheckWaypoint(r.goal_region(), "goal_region"); !s.ok()) return s;
+  }
+  if (r.has_goal_heading() && !std::isfinite(r.goal_heading())) {
+    return absl::InvalidArgumentError("goal_heading is not finite");
+  }
+  if (!std::isfinite(r.speed()) || r.speed() < 0) {
+    return absl::InvalidArgumentError("speed must be finite and >= 0");
+  }
+  if (!std::isfinite(r.acceleration()) || r.acceleration() < 0) {
+    return absl::InvalidArgumentError("acceleration must be finite and >= 0");
+  }
+  return absl::OkStatus();
+}
+
+TourRequest ToTourRequest(const v1::PlanPathRequest& r) {
+  TourRequest t;
+  t.start = Vec2(r.start().x(), r.start().y());
+  for (const v1::Waypoint& w : r.waypoints()) t.waypoints.push_back(ToRegion(w));
+  if (r.has_goal_region()) t.goal = ToRegion(r.goal_region());
+  t.goal.centre = Vec2(r.goal().x(), r.goal().y());
+  t.planner = ToPlanRequest(r.options(), r.start(), r.goal()).planner;
+  return t;
+}
+
+grpc::Status PlanOrderOnMap(const PreparedMap& prepared, const v1::PlanPathRequest& request,
+                            const StopCondition& stop, int64_t queue_us, Metrics* metrics,
+                            v1::PlanPathResponse* response) {
+  if (request.waypoints_size() == 0 && !request.has_goal_region()) {
+    grpc::Status s = PlanPathOnMap(prepared, request, stop, queue_us, metrics, response);
+    if (s.ok()) Annotate(prepared, request, response);
+    return s;
+  }
+  const TourRequest tour = ToTourRequest(request);
+  const TourResult result = PlanTour(prepared, tour, stop);
+  if (metrics != nullptr) {
+    metrics->RecordPlan(PlannerKindName(tour.planner), PlanOutcomeName(result.outcome),
+                        result.total_us * 1e-6);
+  }
+  if (OutcomeIsRpcError(result.outcome)) return OutcomeRpcStatus(result.outcome, result.message);
+  FillTour(result, queue_us, response);
+  Annotate(prepared, request, response);
+  return grpc::Status::OK;
+}
+
+}  // namespace dpnav::server
