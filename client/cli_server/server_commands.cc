@@ -25,6 +25,7 @@
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli_server/connection_flags.h"
+#include "client/cli_server/plan_order_flags.h"
 #include "client/cli_server/render_remote.h"
 #include "dpnav/client.h"
 
@@ -146,6 +147,10 @@ int RunPlan(Client& client, const ParsedFlags& flags, const std::vector<std::str
     options->set_robot_radius(*radius);
   }
 
+  if (absl::Status s = AddOrderFlags(flags, &request); !s.ok()) {
+    return PrintError(label, s.message(), kExitUsage);
+  }
+
   auto response = client.PlanPath(request);
   if (!response.ok()) return PrintError(label, response.status(), kExitError);
   const bool ok = response->outcome() == v1::OUTCOME_OK;
@@ -162,6 +167,7 @@ int RunPlan(Client& client, const ParsedFlags& flags, const std::vector<std::str
       line["path"] = std::move(path);
       line["time_us"] = response->plan_us();
       line["initial_length"] = response->initial_length();
+      AddOrderJson(*response, &line);
     } else {
       line["message"] = response->message();
       line["time_us"] = response->plan_us();
@@ -170,6 +176,7 @@ int RunPlan(Client& client, const ParsedFlags& flags, const std::vector<std::str
     return ok ? kExitOk : kExitError;
   }
   if (!ok) return PrintError(label, absl::StrCat(status, ": ", response->message()), kExitError);
+  PrintOrderSummary(*response);
   std::printf("# OK length %.6g (initial %.6g), %d points, plan %lld us, queue %lld us%s\n",
               response->length(), response->initial_length(), response->path_size(),
               static_cast<long long>(response->plan_us()),
@@ -209,7 +216,12 @@ const std::vector<ServerCommand>& Commands() {
         {"cell", "C", "DP cell size (0: default)"},
         {"goal-tolerance", "T", "accept a free goal this close to --to"},
         {"robot-radius", "R", "plan for this robot radius instead of the map's"},
-        {"json", "", "one JSON object in the `plan-batch` line format"}},
+        {"json", "", "one JSON object in the `plan-batch` line format"},
+        {"via", "X,Y[,R]", "a waypoint (R: allowed deviation; X,Y,RX,RY an ellipse); repeatable",
+         true},
+        {"goal-heading", "DEG", "the heading at the goal, degrees"},
+        {"speed", "V", "with speed: arrival times and the ETA"},
+        {"acceleration", "A", "acceleration limit for the times (0: none)"}},
        RunPlan},
       {"health", "[--service NAME]", 0, {{"service", "NAME", "(default: the server)"}}, RunHealth},
       {"render", kRemoteRenderArgs, 0, RemoteRenderFlagSpecs(), RunRemoteRender},

@@ -1,0 +1,25 @@
+// The remote `plan` command's order flags (--via, --goal-heading, --speed,
+// --acceleration) into a PlanPathRequest, and the order part of its answer.
+// Plain functions; the printing ones write to stdout: call from one thread.
+#ifndef DPNAV_CLIENT_CLI_SERVER_PLAN_ORDER_FLAGS_H_
+#define DPNAV_CLIENT_CLI_SERVER_PLAN_ORDER_FLAGS_H_
+
+#include "absl/status/status.h"
+#include "client/cli/args.h"
+#include "dpnav/v1/dpnav.pb.h"
+#include "nlohmann/json.hpp"
+
+namespace dpnav::cli {
+
+// INVALID_ARGUMENT naming the flag when a value is malformed.
+absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* request);
+
+// "# waypoints reached n, min clearance c at (x, y), eta t s" when present.
+void PrintOrderSummary(const v1::PlanPathResponse& response);
+
+// "reached", "min_clearance", "headings", "eta_s" into a --json line.
+void AddOrderJson(const v1::PlanPathResponse& response, nlohmann::ordered_json* line);
+
+}  // namespace dpnav::cli
+
+#endif  // DPNAV_CLIENT_CLI_SERVER_PLAN_ORDER_FLAGS_H_
