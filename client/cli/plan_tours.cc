@@ -160,6 +160,31 @@ nlohmann::ordered_json TourLine(const Maps& maps, const ParsedTour& tour, const 
   return line;
 }
 
+// One output line per non-empty input line (at most `limit` > 0 of them).
+void PlanTours(std::istream& in, const Maps& maps, PlannerKind planner, int64_t limit,
+               const Vec2& offset) {
+  std::string text;
+  int64_t done = 0;
+  for (size_t line_no = 1; std::getline(in, text); ++line_no) {
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (limit > 0 && done >= limit) break;
+    ++done;
+    auto tour = text.size() > kMaxLineBytes
+                    ? absl::StatusOr<ParsedTour>(absl::InvalidArgumentError("line too long"))
+                    : ParseTour(text, offset);
+    if (!tour.ok()) {
+      nlohmann::ordered_json line;
+      line["id"] = nullptr;
+      line["status"] = "INVALID_ARGUMENT";
+      line["message"] = absl::StrCat("line ", line_no, ": ", tour.status().message());
+      WriteJsonLine(stdout, line);
+      continue;
+    }
+    tour->request.planner = planner;
+    WriteJsonLine(stdout, TourLine(maps, *tour, offset));
+  }
+}
+
 }  // namespace
 
 int RunPlanTours(int argc, char** argv) {
@@ -219,26 +244,7 @@ int RunPlanTours(int argc, char** argv) {
   std::fflush(stderr);
 
   const Vec2 offset = *format == MapFormat::kMovingAi ? Vec2(0.5, 0.5) : Vec2(0, 0);
-  std::string text;
-  int64_t done = 0;
-  for (size_t line_no = 1; std::getline(in, text); ++line_no) {
-    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
-    if (*limit > 0 && done >= *limit) break;
-    ++done;
-    auto tour = text.size() > kMaxLineBytes
-                    ? absl::StatusOr<ParsedTour>(absl::InvalidArgumentError("line too long"))
-                    : ParseTour(text, offset);
-    if (!tour.ok()) {
-      nlohmann::ordered_json line;
-      line["id"] = nullptr;
-      line["status"] = "INVALID_ARGUMENT";
-      line["message"] = absl::StrCat("line ", line_no, ": ", tour.status().message());
-      WriteJsonLine(stdout, line);
-      continue;
-    }
-    tour->request.planner = *planner;
-    WriteJsonLine(stdout, TourLine(maps, *tour, offset));
-  }
+  PlanTours(in, maps, *planner, *limit, offset);
   std::fflush(stdout);
   if (std::ferror(stdout)) return PrintError(kName, "error writing stdout", kExitError);
   return kExitOk;
