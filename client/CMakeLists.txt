@@ -8,7 +8,8 @@ if(DPNAV_BUILD_SERVER)
     src/client_names.cc
     src/client_options.cc
     src/client_plan_calls.cc
-    src/map_file.cc)
+    src/map_file.cc
+    src/orders.cc)
   target_include_directories(dpnav_client PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:include>)
@@ -27,7 +28,7 @@ endif()
 add_subdirectory(cli)
 if(DPNAV_BUILD_SERVER AND TARGET dpnav)
   target_sources(dpnav PRIVATE cli_server/server_commands.cc cli_server/connection_flags.cc
-                               cli_server/render_remote.cc)
+                               cli_server/render_remote.cc cli_server/plan_order_flags.cc)
   target_compile_definitions(dpnav PRIVATE DPNAV_CLI_WITH_SERVER=1)
   target_link_libraries(dpnav PRIVATE dpnav_client)
 endif()

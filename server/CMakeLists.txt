@@ -23,6 +23,7 @@ add_library(dpnav_server_lib STATIC
   map_watch.cc
   metrics.cc
   metrics_http.cc
+  plan_orders.cc
   planner_service.cc
   render_handler.cc
   request_recorder.cc
