@@ -4,7 +4,8 @@
 if(DPNAV_BUILD_SERVER)
   add_library(dpnav_client STATIC
     src/client.cc
-    src/map_file.cc)
+    src/map_file.cc
+    src/live_maps.cc)
   target_include_directories(dpnav_client PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:include>)
@@ -23,7 +24,7 @@ endif()
 add_subdirectory(cli)
 if(DPNAV_BUILD_SERVER AND TARGET dpnav)
   target_sources(dpnav PRIVATE cli_server/server_commands.cc cli_server/connection_flags.cc
-                               cli_server/render_remote.cc)
+                               cli_server/render_remote.cc cli_server/live_map_commands.cc)
   target_compile_definitions(dpnav PRIVATE DPNAV_CLI_WITH_SERVER=1)
   target_link_libraries(dpnav PRIVATE dpnav_client)
 endif()

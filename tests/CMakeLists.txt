@@ -86,7 +86,8 @@ endif()
 # built first); the cli_server/cli_render/cli_bad_input ones also start a real
 # server on loopback, so they need the server and client libraries.
 set(DPNAV_TEST_LIBS ${DPNAV_CORE_LIBS} dpnav_testing nlohmann_json::nlohmann_json EXPAT::EXPAT)
-set(DPNAV_CLI_SERVER_TESTS cli_bad_input_test cli_render_test cli_server_test)
+set(DPNAV_CLI_SERVER_TESTS cli_bad_input_test cli_render_test cli_server_test
+    cli_live_maps_test)
 if(DPNAV_BUILD_SERVER AND TARGET dpnav_client AND TARGET dpnav_server_lib)
   list(APPEND DPNAV_TEST_LIBS dpnav_client dpnav_server_lib)
   dpnav_add_tests(cli)

@@ -31,7 +31,7 @@ absl::StatusOr<ParsedFlags> ParsedFlags::Parse(int argc, char** argv, int first,
       if (s.name == arg) spec = &s;
     }
     if (spec == nullptr) return absl::InvalidArgumentError(absl::StrCat("unknown flag --", arg));
-    if (out.values_.count(arg)) {
+    if (out.values_.count(arg) && !spec->repeated) {
       return absl::InvalidArgumentError(absl::StrCat("flag --", arg, " given twice"));
     }
     std::string value;
@@ -47,9 +47,15 @@ absl::StatusOr<ParsedFlags> ParsedFlags::Parse(int argc, char** argv, int first,
       }
       value = argv[++k];
     }
+    out.all_values_[std::string(arg)].push_back(value);
     out.values_.emplace(std::string(arg), std::move(value));
   }
   return out;
+}
+
+std::vector<std::string> ParsedFlags::GetAll(absl::string_view name) const {
+  auto it = all_values_.find(name);
+  return it == all_values_.end() ? std::vector<std::string>{} : it->second;
 }
 
 bool ParsedFlags::Has(absl::string_view name) const { return values_.find(name) != values_.end(); }

@@ -19,6 +19,7 @@ struct FlagSpec {
   std::string name;        // Without the leading "--".
   std::string value_name;  // E.g. "FILE"; empty for a switch without a value.
   std::string help;        // One line.
+  bool repeated = false;   // May be given more than once (GetAll).
   bool takes_value() const { return !value_name.empty(); }
 };
 
@@ -36,9 +37,12 @@ class ParsedFlags {
   absl::StatusOr<std::string> GetRequired(absl::string_view name) const;
   absl::StatusOr<double> GetDouble(absl::string_view name, double default_value) const;
   absl::StatusOr<int64_t> GetInt(absl::string_view name, int64_t default_value) const;
+  // Every value of a repeated flag, in order (empty when absent).
+  std::vector<std::string> GetAll(absl::string_view name) const;
 
  private:
   std::map<std::string, std::string, std::less<>> values_;
+  std::map<std::string, std::vector<std::string>, std::less<>> all_values_;
   bool help_ = false;
 };
 

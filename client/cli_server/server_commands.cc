@@ -7,6 +7,7 @@
 //   dpnav --server ADDR plan --map ID --from X,Y --to X,Y [--planner P] [--json]
 //   dpnav --server ADDR health [--service NAME]
 //   dpnav --server ADDR render --map-id ID --from X,Y --to X,Y --out F.svg|F.png ...
+//   dpnav --server ADDR update|watch|validate ... (live maps: live_map_commands.h)
 //
 // Connection flags (--tls-ca, --tls-cert, --tls-key, --tls-server-name,
 // --token, --deadline-ms) go before or after the command. Results go to
@@ -25,6 +26,7 @@
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli_server/connection_flags.h"
+#include "client/cli_server/live_map_commands.h"
 #include "client/cli_server/render_remote.h"
 #include "dpnav/client.h"
 
@@ -213,6 +215,9 @@ const std::vector<ServerCommand>& Commands() {
        RunPlan},
       {"health", "[--service NAME]", 0, {{"service", "NAME", "(default: the server)"}}, RunHealth},
       {"render", kRemoteRenderArgs, 0, RemoteRenderFlagSpecs(), RunRemoteRender},
+      {"update", kUpdateArgs, 0, UpdateFlagSpecs(), RunUpdate},
+      {"watch", kWatchArgs, 0, WatchFlagSpecs(), RunWatch},
+      {"validate", kValidateArgs, 0, ValidateFlagSpecs(), RunValidate},
   };
   return *kCommands;
 }
@@ -267,7 +272,9 @@ int RunServerCommand(int argc, char** argv) {
     ++k;
   }
   if (k >= argc) {
-    return PrintError(label, "missing command (register, maps, get, delete, plan, health, render)",
+    return PrintError(label,
+                      "missing command (register, maps, get, delete, plan, health, render, update, "
+                      "watch, validate)",
                       kExitUsage);
   }
   const std::string name = argv[k++];

@@ -219,6 +219,34 @@ class Client {
   std::shared_ptr<Impl> impl_;
 };
 
+// Live maps (client/src/live_maps.cc): UpdateMap and the WatchMap stream, on
+// a channel of their own made from the same ClientOptions (target, TLS,
+// bearer token, default deadline, receive size). UpdateMap is not retried
+// (a version with a time to live would get a second expiry). Thread-safe.
+class LiveMapClient {
+ public:
+  static absl::StatusOr<std::unique_ptr<LiveMapClient>> Create(const ClientOptions& options);
+  ~LiveMapClient();
+
+  absl::StatusOr<v1::UpdateMapResponse> UpdateMap(const v1::UpdateMapRequest& request,
+                                                  const CallOptions& call = {});
+  // Watches `map_id`: calls `on_event` (on this thread) for each event, the
+  // first being KIND_WATCHING, until it returns false (OK), `timeout` passes
+  // (DEADLINE_EXCEEDED), CancelWatches() is called (CANCELLED) or the stream
+  // ends (its status).
+  absl::Status WatchMap(const std::string& map_id,
+                        const std::function<bool(const v1::WatchMapEvent&)>& on_event,
+                        absl::Duration timeout);
+  // Ends every WatchMap in progress (from any thread).
+  void CancelWatches();
+
+  class Impl;
+
+ private:
+  explicit LiveMapClient(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
 // Reads a map file into a dpnav.v1.Map holding an EncodedMap (see
 // RegisterMapFile). INVALID_ARGUMENT for an unknown extension or a YAML file
 // without `image`, NOT_FOUND for a missing file.
