@@ -2,12 +2,16 @@
 // The output is a contract other tools rely on (README "Batch CLI"):
 //   stdout: one JSON object per scenario line, in order;
 //   stderr: one JSON line about the prepared map (and one-line errors).
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "absl/strings/strip.h"
 #include "absl/time/clock.h"
 #include "client/cli/args.h"
 #include "client/cli/cli_util.h"
@@ -15,6 +19,7 @@
 #include "client/cli/map_loading.h"
 #include "core/io/map_io.h"
 #include "core/io/scenario.h"
+#include "core/planning/map_edit.h"
 #include "core/planning/planner.h"
 #include "core/planning/prepared_map.h"
 
@@ -33,6 +38,10 @@ const std::vector<FlagSpec>& Specs() {
       {"cell", "C", "DP cell size in world units (default: the planner's)"},
       {"limit", "N", "plan only the first N queries"},
       {"unknown-is-free", "", "ROS maps: unknown cells count as free (default: blocked)"},
+      {"block", "X0,Y0,X1,Y1", "after preparing, block this box (repeatable; map coordinates)",
+       true},
+      {"clear", "X0,Y0,X1,Y1", "after preparing, clear this box (repeatable)", true},
+      {"full", "", "prepare the edited map from scratch (the update's baseline)"},
   };
   return *specs;
 }
@@ -40,10 +49,37 @@ const std::vector<FlagSpec>& Specs() {
 void PrintUsage(std::FILE* out) {
   std::fprintf(out,
                "usage: dpnav plan-batch --map FILE --scen FILE [--planner P] "
-               "[--robot-radius R] [--window W] [--cell C] [--limit N] [--unknown-is-free]\n%s"
-               "stdout: one JSON object per query; stderr: one JSON line about the map.\n"
+               "[--robot-radius R] [--window W] [--cell C] [--limit N] [--unknown-is-free]\n"
+               "       [--block X0,Y0,X1,Y1]... [--clear X0,Y0,X1,Y1]... [--full]\n%s"
+               "stdout: one JSON object per query; stderr: one JSON line about the map\n"
+               "(with --block/--clear: prepare_ms is the base's, update_ms the edit's).\n"
                "exit: 0 when it ran (even if queries failed), 1 bad input, 2 bad flags.\n",
                FlagHelp(Specs()).c_str());
+}
+
+// "X0,Y0,X1,Y1" with X0 < X1, Y0 < Y1.
+absl::StatusOr<Box> ParseBox(absl::string_view flag, absl::string_view text) {
+  std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
+  double v[4] = {0, 0, 0, 0};
+  bool ok = parts.size() == 4;
+  for (size_t k = 0; ok && k < 4; ++k) {
+    ok = absl::SimpleAtod(absl::StripAsciiWhitespace(parts[k]), &v[k]) && std::isfinite(v[k]);
+  }
+  if (!ok || !(v[0] < v[2]) || !(v[1] < v[3])) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--", flag, " wants X0,Y0,X1,Y1 (four finite numbers, X0 < X1, Y0 < Y1), got '", text,
+        "'"));
+  }
+  return Box{Vec2(v[0], v[1]), Vec2(v[2], v[3])};
+}
+
+// Builds the corner graph `planner` uses, as the server does at registration.
+void WarmCornerGraph(const PreparedMap& pm, PlannerKind planner) {
+  if (planner == PlannerKind::kVisibility) {
+    (void)pm.visibility();
+  } else if (planner == PlannerKind::kDpPlus) {
+    (void)pm.refinement_visibility();
+  }
 }
 
 nlohmann::ordered_json PathJson(const Polyline& path) {
@@ -92,6 +128,21 @@ int RunPlanBatch(int argc, char** argv) {
     return PrintError(kName, "--limit must be >= 1", kExitUsage);
   }
 
+  MapEdit edit;
+  for (const std::string& b : flags->GetAll("block")) {
+    auto box = ParseBox("block", b);
+    if (!box.ok()) return PrintError(kName, box.status().message(), kExitUsage);
+    edit.block.push_back(*box);
+  }
+  for (const std::string& c : flags->GetAll("clear")) {
+    auto box = ParseBox("clear", c);
+    if (!box.ok()) return PrintError(kName, box.status().message(), kExitUsage);
+    edit.clear.push_back(*box);
+  }
+  if (flags->Has("full") && edit.empty()) {
+    return PrintError(kName, "--full needs --block or --clear", kExitUsage);
+  }
+
   MapReadOptions read_opts;
   read_opts.unknown_is_free = flags->Has("unknown-is-free");
   auto format = MapFormatFromPath(*map_path);
@@ -103,7 +154,30 @@ int RunPlanBatch(int argc, char** argv) {
   auto loaded = LoadPreparedMap(*map_path, read_opts, prep_opts);
   if (!loaded.ok()) return PrintError(kName, loaded.status(), kExitError);
   const Map* map = &loaded->map;
-  const PreparedMap& pm = *loaded->prepared;
+  const PreparedMap* base = loaded->prepared.get();
+  WarmCornerGraph(*base, *planner);
+  const PrepareStats st = base->stats();
+
+  // The update: the edit applied to the map as read, then prepared the way
+  // the server prepares a new version (MapRegistry::Update). That is a full
+  // preparation today (the parent's data is not reused yet), so --full and
+  // the update run the same pipeline; --full is the baseline to compare to.
+  std::shared_ptr<const PreparedMap> edited_pm;
+  Map edited_map;
+  double update_ms = 0;
+  if (!edit.empty()) {
+    auto edited = ApplyMapEdit(loaded->map, edit);
+    if (!edited.ok()) return PrintError(kName, edited.status(), kExitError);
+    edited_map = *std::move(edited);
+    const absl::Time t0 = absl::Now();
+    auto prepared = PreparedMap::Create(edited_map, prep_opts);
+    if (!prepared.ok()) return PrintError(kName, prepared.status(), kExitError);
+    WarmCornerGraph(**prepared, *planner);
+    update_ms = absl::ToDoubleMilliseconds(absl::Now() - t0);
+    edited_pm = *std::move(prepared);
+    map = &edited_map;
+  }
+  const PreparedMap& pm = edited_pm ? *edited_pm : *base;
 
   DpOptions dp;
   dp.window = static_cast<int>(*window);
@@ -113,15 +187,9 @@ int RunPlanBatch(int argc, char** argv) {
     if (!resolved.ok()) return PrintError(kName, resolved.status(), kExitUsage);
   }
 
-  // The corner graph the planner uses is built here, as the server builds
+  // The corner graph the planner uses was built above, as the server builds
   // it at registration, not inside the first query: time_us is the query
-  // alone and prepare_ms the whole preparation.
-  if (*planner == PlannerKind::kVisibility) {
-    (void)pm.visibility();
-  } else if (*planner == PlannerKind::kDpPlus) {
-    (void)pm.refinement_visibility();
-  }
-  const PrepareStats st = pm.stats();
+  // alone and prepare_ms the whole preparation (of the base map).
   nlohmann::ordered_json info;
   info["map"] = MapName(*map);
   info["prepare_ms"] = st.prepare_ms;
@@ -135,6 +203,16 @@ int RunPlanBatch(int argc, char** argv) {
   info["skeleton_vertices"] = st.skeleton_vertices;
   info["skeleton_arcs"] = st.skeleton_arcs;
   if (*planner == PlannerKind::kVisibility) info["visibility_ms"] = st.corner_graph_ms;
+  if (edited_pm) {
+    const PrepareStats& es = edited_pm->stats();
+    info["update_ms"] = update_ms;
+    info["update_full"] = flags->Has("full");
+    info["update_boxes"] = {{"block", edit.block.size()}, {"clear", edit.clear.size()}};
+    info["update_parts_ms"] = {{"inflate", es.inflate_ms},
+                               {"raster", es.raster_ms},
+                               {"skeleton", es.skeleton_ms},
+                               {"corner_graph", es.corner_graph_ms}};
+  }
   WriteJsonLine(stderr, info);
   std::fflush(stderr);
 

@@ -127,5 +127,82 @@ TEST_F(CliLiveMapsTest, WatchPrintsOneJsonLinePerEvent) {
   EXPECT_NE(std::find(made.begin(), made.end(), second["map_id"].get<std::string>()), made.end());
 }
 
+// Whether the segment a-b enters the open box (x0, x1) x (y0, y1): the
+// parametric clip of the segment against the box, written apart from core.
+bool EntersOpenBox(double ax, double ay, double bx, double by, double x0, double y0, double x1,
+                   double y1) {
+  double t0 = 0, t1 = 1;
+  const double d[2] = {bx - ax, by - ay};
+  const double lo[2] = {x0 - ax, y0 - ay}, hi[2] = {x1 - ax, y1 - ay};
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0) {
+      if (lo[k] >= 0 || hi[k] <= 0) return false;  // On or outside a side.
+      continue;
+    }
+    double a = lo[k] / d[k], b = hi[k] / d[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t1 - t0 > 1e-12;
+}
+
+// plan-batch --block prepares the map, applies the block as an update and
+// plans on the edited map: the query whose straight run crossed the box now
+// goes around it; --full plans the same lengths; the summary has update_ms.
+TEST(CliPlanBatchUpdateTest, BlockedBoxIsAvoided) {
+  const std::string map = SourcePath("examples/maps/warehouse.json");
+  const std::string scen = SourcePath("examples/maps/warehouse.scen");
+  const std::vector<std::string> block = {"--block", "7000,2500,7400,3500"};
+  auto run = [&](bool full) {
+    std::vector<std::string> args = {CliBinary(), "plan-batch", "--map",   map,
+                                     "--scen",    scen,         "--limit", "8"};
+    args.insert(args.end(), block.begin(), block.end());
+    if (full) args.push_back("--full");
+    return RunCommand(args);
+  };
+  const CommandResult plain =
+      RunCommand({CliBinary(), "plan-batch", "--map", map, "--scen", scen, "--limit", "8"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const CommandResult edited = run(false);
+  ASSERT_EQ(edited.exit_code, 0) << edited.err;
+  const CommandResult full = run(true);
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  const auto summary = nlohmann::json::parse(edited.err.substr(0, edited.err.find('\n')));
+  EXPECT_GT(summary["update_ms"].get<double>(), 0);
+  EXPECT_GT(summary["prepare_ms"].get<double>(), 0);
+  std::vector<std::string> before =
+      absl::StrSplit(absl::StripTrailingAsciiWhitespace(plain.out), '\n');
+  std::vector<std::string> after =
+      absl::StrSplit(absl::StripTrailingAsciiWhitespace(edited.out), '\n');
+  std::vector<std::string> baseline =
+      absl::StrSplit(absl::StripTrailingAsciiWhitespace(full.out), '\n');
+  ASSERT_EQ(before.size(), after.size());
+  ASSERT_EQ(after.size(), baseline.size());
+  int crossed_before = 0;
+  for (size_t k = 0; k < after.size(); ++k) {
+    const auto b = nlohmann::json::parse(before[k]);
+    const auto a = nlohmann::json::parse(after[k]);
+    const auto f = nlohmann::json::parse(baseline[k]);
+    ASSERT_EQ(a["status"], "OK") << after[k];
+    EXPECT_NEAR(a["length"].get<double>(), f["length"].get<double>(), 1e-6) << k;
+    auto crosses = [](const nlohmann::json& line) {
+      const auto& p = line["path"];
+      for (size_t i = 0; i + 1 < p.size(); ++i) {
+        if (EntersOpenBox(p[i][0], p[i][1], p[i + 1][0], p[i + 1][1], 7000, 2500, 7400, 3500)) {
+          return true;
+        }
+      }
+      return false;
+    };
+    crossed_before += crosses(b) ? 1 : 0;
+    EXPECT_FALSE(crosses(a)) << after[k];
+    if (crosses(b)) {
+      EXPECT_GT(a["length"].get<double>(), b["length"].get<double>());
+    }
+  }
+  EXPECT_GE(crossed_before, 1);  // The box does stand in some path's way.
+}
+
 }  // namespace
 }  // namespace dpnav
