@@ -143,6 +143,8 @@ class MapRegistry {
                                                              std::optional<double> robot_radius,
                                                              const StopCondition& wait = {});
 
+  const MapStore* store() const { return options_.store; }
+
   // Makes preparations in progress stop early (server shutdown).
   void Stop() { stopping_.store(true); }
   RegistryStats Stats() const;

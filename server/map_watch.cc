@@ -11,6 +11,9 @@
 namespace dpnav::server {
 namespace {
 
+// Ids whose end (expiry, deletion) was reported, kept to report it once.
+constexpr size_t kMaxEndedRemembered = 100000;
+
 v1::WatchMapEvent::Kind ToProtoKind(MapEvent::Kind kind) {
   switch (kind) {
     case MapEvent::Kind::kNewVersion:
@@ -146,33 +149,77 @@ void MapWatchHub::StopPolling() {
 }
 
 void MapWatchHub::PollOnce(MapRegistry* registry) {
-  // List() expires what is due and reconciles with the store, reporting
-  // expiries and removals through Publish; what is left to find here are
-  // versions written by other replicas.
-  const std::vector<MapSummary> maps = registry->List();
-  absl::MutexLock lock(&mu_);
-  const bool announce = primed_;
-  primed_ = true;
-  for (const MapSummary& m : maps) {
-    if (!m.version.is_version() || reported_.contains(m.id)) continue;
-    reported_.insert(m.id);
-    if (!announce) continue;
-    v1::WatchMapEvent event;
-    event.set_kind(v1::WatchMapEvent::KIND_NEW_VERSION);
-    event.set_map_id(m.id);
-    ToProtoInfo(m, event.mutable_info());
-    event.set_unix_ms(absl::ToUnixMillis(absl::Now()));
-    DeliverLocked(event, m);
+  // Expiries due here (reported through Publish).
+  registry->ExpireDue();
+  const MapStore* store = registry->store();
+  if (store == nullptr) return;
+  // Versions another replica made, expired or deleted: the store's directory
+  // against what this hub has seen. Only new files are read, once each, and
+  // without indexing them in the registry.
+  const std::vector<std::string> ids = store->ListIds();
+  const int64_t now = absl::ToUnixMillis(absl::Now());
+  std::vector<std::string> fresh, due;
+  std::vector<MapEvent> gone;
+  {
+    absl::MutexLock lock(&mu_);
+    const absl::flat_hash_set<std::string> present(ids.begin(), ids.end());
+    for (const std::string& id : ids) {
+      if (seen_files_.insert(id).second && primed_) fresh.push_back(id);
+    }
+    for (auto it = seen_files_.begin(); it != seen_files_.end();) {
+      if (present.contains(*it)) {
+        ++it;
+        continue;
+      }
+      if (auto r = reported_.find(*it); r != reported_.end()) {
+        MapEvent e;
+        e.summary = r->second;
+        e.kind =
+            r->second.version.ExpiredAt(now) ? MapEvent::Kind::kExpired : MapEvent::Kind::kDeleted;
+        gone.push_back(std::move(e));
+      }
+      seen_files_.erase(it++);
+    }
+    for (const auto& [id, summary] : reported_) {
+      if (summary.version.ExpiredAt(now) && present.contains(id)) due.push_back(id);
+    }
+    primed_ = true;
   }
+  for (const std::string& id : fresh) {
+    auto stored = store->Get(id);
+    if (!stored.ok() || !stored->version.is_version()) continue;
+    MapEvent e;
+    e.kind = MapEvent::Kind::kNewVersion;
+    MapSummary& m = e.summary;
+    m.id = stored->id;
+    m.name = MapName(*stored->map);
+    m.kind = std::string(MapKindName(*stored->map));
+    m.source = stored->source;
+    m.bounds = MapBounds(*stored->map);
+    m.options = stored->options;
+    m.stats = stored->stats;
+    m.version = stored->version;
+    Publish(e);
+  }
+  for (const MapEvent& e : gone) Publish(e);
+  // Expired but still in the store (its replica is gone): the registry
+  // removes it when asked for it, and reports the expiry.
+  for (const std::string& id : due) (void)registry->Get(id);
 }
 
 void MapWatchHub::Publish(const MapEvent& e) {
   absl::MutexLock lock(&mu_);
   const std::string& id = e.summary.id;
   if (e.kind == MapEvent::Kind::kNewVersion) {
-    if (!reported_.insert(id).second) return;
+    if (!reported_.try_emplace(id, e.summary).second) return;
+    seen_files_.insert(id);
+    ended_.erase(id);
   } else {
+    // Reported once, though the registry and the directory may both see it.
+    if (!ended_.insert(id).second) return;
+    if (ended_.size() > kMaxEndedRemembered) ended_.clear();
     reported_.erase(id);
+    seen_files_.erase(id);
   }
   v1::WatchMapEvent event;
   event.set_kind(ToProtoKind(e.kind));

@@ -3,11 +3,11 @@
 //
 // Events come from two places: the registry's own updates, expiries and
 // deletions (MapRegistry::Options::on_event -> Publish, at once), and a poll
-// of the shared store every `poll_interval` (PollOnce: expiries due, versions
-// written and maps removed through other replicas, found by reconciling the
-// registry with the store's directory). Each server reports a version's
-// creation once (the ids it has reported are remembered until the version
-// goes). A watcher of map M hears about every version whose parent or base
+// every `poll_interval` (PollOnce: the registry's expiries due, then the
+// shared store's directory against the files seen before: new version files
+// are read once, without loading them into the registry, and versions whose
+// file went are reported expired or deleted). Each server reports a version's
+// creation and its end once. A watcher of map M hears about every version whose parent or base
 // is M, and about M's own expiry or deletion.
 //
 // Bounds: at most `max_watchers` streams (more: RESOURCE_EXHAUSTED), each
@@ -79,7 +79,10 @@ class MapWatchHub {
   const Options options_;
   mutable absl::Mutex mu_;
   absl::flat_hash_map<uint64_t, Watcher> watchers_ ABSL_GUARDED_BY(mu_);
-  absl::flat_hash_set<std::string> reported_ ABSL_GUARDED_BY(mu_);  // Versions announced.
+  // Versions announced (until they go), and every store file seen.
+  absl::flat_hash_map<std::string, MapSummary> reported_ ABSL_GUARDED_BY(mu_);
+  absl::flat_hash_set<std::string> seen_files_ ABSL_GUARDED_BY(mu_);
+  absl::flat_hash_set<std::string> ended_ ABSL_GUARDED_BY(mu_);
   bool primed_ ABSL_GUARDED_BY(mu_) = false;
   uint64_t next_token_ ABSL_GUARDED_BY(mu_) = 1;
   uint64_t events_sent_ ABSL_GUARDED_BY(mu_) = 0;

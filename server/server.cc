@@ -306,6 +306,14 @@ void Server::AddCollectors() {
                   r.preparations);
     AppendCounter(out, "dpnav_map_preparation_failures_total", "Failed map preparations.",
                   r.preparation_failures);
+    AppendCounter(out, "dpnav_map_updates_total", "Versions made by UpdateMap on this server.",
+                  r.updates);
+    AppendCounter(out, "dpnav_map_update_seconds_total",
+                  "Wall time of UpdateMap's edits and preparations.", r.update_seconds);
+    AppendGauge(out, "dpnav_map_versions", "Live map versions this server holds.", r.versions_held);
+    AppendCounter(out, "dpnav_map_expirations_total", "Versions expired by this server.",
+                  r.expirations);
+    AppendGauge(out, "dpnav_watch_streams", "WatchMap streams open.", watch_->watchers());
     // One counter, one sample per part: their sum is the preparations' total.
     absl::StrAppend(out,
                     "# HELP dpnav_map_preparation_seconds_total Wall time of successful map "
