@@ -57,6 +57,8 @@ ABSL_FLAG(absl::Duration, shutdown_grace, absl::Seconds(10),
 ABSL_FLAG(absl::Duration, lame_duck, absl::ZeroDuration(),
           "on SIGTERM, time to report NOT_SERVING (refusing new calls) before stopping, so "
           "load balancers move away first");
+ABSL_FLAG(int, watch_poll_ms, 200,
+          "WatchMap: how often (ms, 10..60000) expiries and the shared store are polled");
 ABSL_FLAG(int, metrics_port, 0, "Prometheus metrics at http://LISTEN:PORT/metrics; 0: off");
 ABSL_FLAG(std::string, record, "",
           "append every PlanPath/PlanPaths request (length-delimited "
@@ -200,6 +202,8 @@ int main(int argc, char** argv) {
   o.workers = absl::GetFlag(FLAGS_workers);
   o.queue = static_cast<size_t>(std::max(0, absl::GetFlag(FLAGS_queue)));
   o.admin_workers = absl::GetFlag(FLAGS_admin_workers);
+  o.watch_poll_interval =
+      absl::Milliseconds(std::clamp(absl::GetFlag(FLAGS_watch_poll_ms), 10, 60000));
   o.shutdown_grace = absl::GetFlag(FLAGS_shutdown_grace);
   const int metrics_port = absl::GetFlag(FLAGS_metrics_port);
   o.metrics_port = metrics_port == 0 ? -1 : metrics_port;
