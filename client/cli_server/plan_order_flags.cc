@@ -37,6 +37,10 @@ absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* reques
   return absl::OkStatus();
 }
 
+bool IsOrder(const v1::PlanPathRequest& r) {
+  return r.waypoints_size() > 0 || r.has_goal_heading() || r.speed() != 0 || r.acceleration() != 0;
+}
+
 void PrintOrderSummary(const v1::PlanPathResponse& r) {
   std::printf("# waypoints reached %d, min clearance %.6g at (%.6g, %.6g)", r.waypoints_reached(),
               r.min_clearance(), r.min_clearance_at().x(), r.min_clearance_at().y());

@@ -14,6 +14,10 @@ namespace dpnav::cli {
 // INVALID_ARGUMENT naming the flag when a value is malformed.
 absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* request);
 
+// True when the request uses an order field (its answer then gets the order
+// lines; a plain plan keeps the `plan-batch` line format).
+bool IsOrder(const v1::PlanPathRequest& request);
+
 // "# waypoints reached n, min clearance c at (x, y), eta t s" when present.
 void PrintOrderSummary(const v1::PlanPathResponse& response);
 

@@ -167,7 +167,7 @@ int RunPlan(Client& client, const ParsedFlags& flags, const std::vector<std::str
       line["path"] = std::move(path);
       line["time_us"] = response->plan_us();
       line["initial_length"] = response->initial_length();
-      AddOrderJson(*response, &line);
+      if (IsOrder(request)) AddOrderJson(*response, &line);
     } else {
       line["message"] = response->message();
       line["time_us"] = response->plan_us();
@@ -176,13 +176,13 @@ int RunPlan(Client& client, const ParsedFlags& flags, const std::vector<std::str
     return ok ? kExitOk : kExitError;
   }
   if (!ok) return PrintError(label, absl::StrCat(status, ": ", response->message()), kExitError);
-  PrintOrderSummary(*response);
   std::printf("# OK length %.6g (initial %.6g), %d points, plan %lld us, queue %lld us%s\n",
               response->length(), response->initial_length(), response->path_size(),
               static_cast<long long>(response->plan_us()),
               static_cast<long long>(response->queue_us()),
               response->goal_adjusted() ? ", goal adjusted" : "");
   for (const v1::Point& p : response->path()) std::printf("%.17g %.17g\n", p.x(), p.y());
+  if (IsOrder(request)) PrintOrderSummary(*response);
   return kExitOk;
 }
 
