@@ -26,8 +26,8 @@
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli_server/connection_flags.h"
-#include "client/cli_server/plan_order_flags.h"
 #include "client/cli_server/live_map_commands.h"
+#include "client/cli_server/plan_order_flags.h"
 #include "client/cli_server/render_remote.h"
 #include "dpnav/client.h"
 
