@@ -25,6 +25,7 @@ add_library(dpnav_server_lib STATIC
   metrics_http.cc
   plan_orders.cc
   planner_service.cc
+  planner_service_admin.cc
   render_handler.cc
   request_recorder.cc
   reflection_v1.cc

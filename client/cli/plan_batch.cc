@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,150 @@ nlohmann::ordered_json PathJson(const Polyline& path) {
   return arr;
 }
 
+// The command's flags, checked before any file is read (a usage error should
+// not wait for a big map to load). Every error is a usage error.
+struct BatchSettings {
+  std::string map_path;
+  std::string scen_path;
+  PlannerKind planner = PlannerKind::kDpPlus;
+  PrepareOptions prepare;
+  DpOptions dp;
+  int64_t limit = -1;
+  MapEdit edit;
+  bool full = false;
+  bool unknown_is_free = false;
+};
+
+absl::Status CheckDpFlags(const ParsedFlags& flags, BatchSettings* s) {
+  auto window = flags.GetInt("window", 0);
+  if (!window.ok()) return window.status();
+  if (flags.Has("window") && (*window < 1 || *window > kMaxWindow || *window % 2 == 0)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--window must be an odd integer in 1..", kMaxWindow, " (got ", *flags.Get("window"), ")"));
+  }
+  auto cell = flags.GetDouble("cell", 0);
+  if (!cell.ok()) return cell.status();
+  if (flags.Has("cell") && *cell <= 0) return absl::InvalidArgumentError("--cell must be > 0");
+  s->dp.window = static_cast<int>(*window);
+  s->dp.cell_size = *cell;
+  return absl::OkStatus();
+}
+
+absl::Status ParseEditFlags(const ParsedFlags& flags, BatchSettings* s) {
+  for (const std::string& b : flags.GetAll("block")) {
+    auto box = ParseBox("block", b);
+    if (!box.ok()) return box.status();
+    s->edit.block.push_back(*box);
+  }
+  for (const std::string& c : flags.GetAll("clear")) {
+    auto box = ParseBox("clear", c);
+    if (!box.ok()) return box.status();
+    s->edit.clear.push_back(*box);
+  }
+  s->full = flags.Has("full");
+  if (s->full && s->edit.empty()) {
+    return absl::InvalidArgumentError("--full needs --block or --clear");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<BatchSettings> ParseSettings(const ParsedFlags& flags) {
+  BatchSettings s;
+  auto map_path = flags.GetRequired("map");
+  if (!map_path.ok()) return map_path.status();
+  s.map_path = *map_path;
+  auto scen_path = flags.GetRequired("scen");
+  if (!scen_path.ok()) return scen_path.status();
+  s.scen_path = *scen_path;
+  auto planner = ParsePlannerKind(flags.Get("planner").value_or("dp_plus"));
+  if (!planner.ok()) return planner.status();
+  s.planner = *planner;
+  auto radius = flags.GetDouble("robot-radius", 0);
+  if (!radius.ok()) return radius.status();
+  if (*radius < 0) return absl::InvalidArgumentError("--robot-radius must be >= 0");
+  s.prepare.robot_radius = *radius;
+  if (absl::Status dp = CheckDpFlags(flags, &s); !dp.ok()) return dp;
+  auto limit = flags.GetInt("limit", -1);
+  if (!limit.ok()) return limit.status();
+  if (flags.Has("limit") && *limit < 1) return absl::InvalidArgumentError("--limit must be >= 1");
+  s.limit = *limit;
+  if (absl::Status edit = ParseEditFlags(flags, &s); !edit.ok()) return edit;
+  s.unknown_is_free = flags.Has("unknown-is-free");
+  return s;
+}
+
+// The update: the edit applied to the map as read, then prepared the way the
+// server prepares a new version (MapRegistry::Update). That is a full
+// preparation today (the parent's data is not reused yet), so --full and the
+// update run the same pipeline; --full is the baseline to compare to.
+struct UpdatedMap {
+  Map map;
+  std::shared_ptr<const PreparedMap> prepared;
+  double update_ms = 0;
+};
+
+absl::StatusOr<UpdatedMap> PrepareUpdate(const Map& base, const BatchSettings& s) {
+  auto edited = ApplyMapEdit(base, s.edit);
+  if (!edited.ok()) return edited.status();
+  UpdatedMap out;
+  out.map = *std::move(edited);
+  const absl::Time t0 = absl::Now();
+  auto prepared = PreparedMap::Create(out.map, s.prepare);
+  if (!prepared.ok()) return prepared.status();
+  WarmCornerGraph(**prepared, s.planner);
+  out.update_ms = absl::ToDoubleMilliseconds(absl::Now() - t0);
+  out.prepared = *std::move(prepared);
+  return out;
+}
+
+nlohmann::ordered_json PartsJson(const PrepareStats& st) {
+  return {{"inflate", st.inflate_ms},
+          {"raster", st.raster_ms},
+          {"skeleton", st.skeleton_ms},
+          {"corner_graph", st.corner_graph_ms}};
+}
+
+// The stderr line about the prepared map. The corner graph the planner uses
+// was built before, as the server builds it at registration, not inside the
+// first query: time_us is the query alone and prepare_ms the whole
+// preparation (of the base map).
+nlohmann::ordered_json PreparationJson(const Map& map, const PrepareStats& st,
+                                       const BatchSettings& s, const UpdatedMap* update) {
+  nlohmann::ordered_json info;
+  info["map"] = MapName(map);
+  info["prepare_ms"] = st.prepare_ms;
+  info["parts_ms"] = PartsJson(st);
+  info["bytes_held"] = st.bytes_held;
+  info["corner_graph_bytes"] = st.corner_graph_bytes;
+  info["raster"] = {st.raster_width, st.raster_height};
+  info["skeleton_vertices"] = st.skeleton_vertices;
+  info["skeleton_arcs"] = st.skeleton_arcs;
+  if (s.planner == PlannerKind::kVisibility) info["visibility_ms"] = st.corner_graph_ms;
+  if (update != nullptr) {
+    info["update_ms"] = update->update_ms;
+    info["update_full"] = s.full;
+    info["update_boxes"] = {{"block", s.edit.block.size()}, {"clear", s.edit.clear.size()}};
+    info["update_parts_ms"] = PartsJson(update->prepared->stats());
+  }
+  return info;
+}
+
+nlohmann::ordered_json QueryJson(size_t id, const PlanResult& r) {
+  nlohmann::ordered_json line;
+  line["id"] = id;
+  line["status"] = std::string(PlanOutcomeName(r.outcome));
+  if (r.ok()) {
+    line["length"] = r.length;
+    line["path"] = PathJson(r.path);
+    line["time_us"] = r.total_us;
+    line["initial_length"] = r.initial_length;
+  } else {
+    line["message"] = r.message;
+    line["time_us"] = r.total_us;
+  }
+  return line;
+}
+
 }  // namespace
 
 int RunPlanBatch(int argc, char** argv) {
@@ -99,146 +244,48 @@ int RunPlanBatch(int argc, char** argv) {
     PrintUsage(stdout);
     return kExitOk;
   }
-  // Flags first: a usage error should not wait for a big map to load.
-  auto map_path = flags->GetRequired("map");
-  if (!map_path.ok()) return PrintError(kName, map_path.status().message(), kExitUsage);
-  auto scen_path = flags->GetRequired("scen");
-  if (!scen_path.ok()) return PrintError(kName, scen_path.status().message(), kExitUsage);
-  auto planner = ParsePlannerKind(flags->Get("planner").value_or("dp_plus"));
-  if (!planner.ok()) return PrintError(kName, planner.status().message(), kExitUsage);
-  auto radius = flags->GetDouble("robot-radius", 0);
-  if (!radius.ok()) return PrintError(kName, radius.status().message(), kExitUsage);
-  if (*radius < 0) return PrintError(kName, "--robot-radius must be >= 0", kExitUsage);
-  auto window = flags->GetInt("window", 0);
-  if (!window.ok()) return PrintError(kName, window.status().message(), kExitUsage);
-  if (flags->Has("window") && (*window < 1 || *window > kMaxWindow || *window % 2 == 0)) {
-    return PrintError(kName,
-                      absl::StrCat("--window must be an odd integer in 1..", kMaxWindow, " (got ",
-                                   *flags->Get("window"), ")"),
-                      kExitUsage);
-  }
-  auto cell = flags->GetDouble("cell", 0);
-  if (!cell.ok()) return PrintError(kName, cell.status().message(), kExitUsage);
-  if (flags->Has("cell") && *cell <= 0) {
-    return PrintError(kName, "--cell must be > 0", kExitUsage);
-  }
-  auto limit = flags->GetInt("limit", -1);
-  if (!limit.ok()) return PrintError(kName, limit.status().message(), kExitUsage);
-  if (flags->Has("limit") && *limit < 1) {
-    return PrintError(kName, "--limit must be >= 1", kExitUsage);
-  }
-
-  MapEdit edit;
-  for (const std::string& b : flags->GetAll("block")) {
-    auto box = ParseBox("block", b);
-    if (!box.ok()) return PrintError(kName, box.status().message(), kExitUsage);
-    edit.block.push_back(*box);
-  }
-  for (const std::string& c : flags->GetAll("clear")) {
-    auto box = ParseBox("clear", c);
-    if (!box.ok()) return PrintError(kName, box.status().message(), kExitUsage);
-    edit.clear.push_back(*box);
-  }
-  if (flags->Has("full") && edit.empty()) {
-    return PrintError(kName, "--full needs --block or --clear", kExitUsage);
-  }
+  auto settings = ParseSettings(*flags);
+  if (!settings.ok()) return PrintError(kName, settings.status().message(), kExitUsage);
+  const BatchSettings& s = *settings;
 
   MapReadOptions read_opts;
-  read_opts.unknown_is_free = flags->Has("unknown-is-free");
-  auto format = MapFormatFromPath(*map_path);
+  read_opts.unknown_is_free = s.unknown_is_free;
+  auto format = MapFormatFromPath(s.map_path);
   if (!format.ok()) return PrintError(kName, format.status(), kExitError);
-  auto queries = ReadScenarioFile(*scen_path);
+  auto queries = ReadScenarioFile(s.scen_path);
   if (!queries.ok()) return PrintError(kName, queries.status(), kExitError);
-  PrepareOptions prep_opts;
-  prep_opts.robot_radius = *radius;
-  auto loaded = LoadPreparedMap(*map_path, read_opts, prep_opts);
+  auto loaded = LoadPreparedMap(s.map_path, read_opts, s.prepare);
   if (!loaded.ok()) return PrintError(kName, loaded.status(), kExitError);
-  const Map* map = &loaded->map;
-  const PreparedMap* base = loaded->prepared.get();
-  WarmCornerGraph(*base, *planner);
-  const PrepareStats st = base->stats();
+  WarmCornerGraph(*loaded->prepared, s.planner);
+  const PrepareStats st = loaded->prepared->stats();
 
-  // The update: the edit applied to the map as read, then prepared the way
-  // the server prepares a new version (MapRegistry::Update). That is a full
-  // preparation today (the parent's data is not reused yet), so --full and
-  // the update run the same pipeline; --full is the baseline to compare to.
-  std::shared_ptr<const PreparedMap> edited_pm;
-  Map edited_map;
-  double update_ms = 0;
-  if (!edit.empty()) {
-    auto edited = ApplyMapEdit(loaded->map, edit);
-    if (!edited.ok()) return PrintError(kName, edited.status(), kExitError);
-    edited_map = *std::move(edited);
-    const absl::Time t0 = absl::Now();
-    auto prepared = PreparedMap::Create(edited_map, prep_opts);
+  std::optional<UpdatedMap> update;
+  if (!s.edit.empty()) {
+    auto prepared = PrepareUpdate(loaded->map, s);
     if (!prepared.ok()) return PrintError(kName, prepared.status(), kExitError);
-    WarmCornerGraph(**prepared, *planner);
-    update_ms = absl::ToDoubleMilliseconds(absl::Now() - t0);
-    edited_pm = *std::move(prepared);
-    map = &edited_map;
+    update = *std::move(prepared);
   }
-  const PreparedMap& pm = edited_pm ? *edited_pm : *base;
+  const Map& map = update ? update->map : loaded->map;
+  const PreparedMap& pm = update ? *update->prepared : *loaded->prepared;
 
-  DpOptions dp;
-  dp.window = static_cast<int>(*window);
-  dp.cell_size = *cell;
-  if (*planner == PlannerKind::kDp || *planner == PlannerKind::kDpPlus) {
-    auto resolved = ResolveDpOptions(pm, *planner, dp);
+  DpOptions dp = s.dp;
+  if (s.planner == PlannerKind::kDp || s.planner == PlannerKind::kDpPlus) {
+    auto resolved = ResolveDpOptions(pm, s.planner, dp);
     if (!resolved.ok()) return PrintError(kName, resolved.status(), kExitUsage);
   }
-
-  // The corner graph the planner uses was built above, as the server builds
-  // it at registration, not inside the first query: time_us is the query
-  // alone and prepare_ms the whole preparation (of the base map).
-  nlohmann::ordered_json info;
-  info["map"] = MapName(*map);
-  info["prepare_ms"] = st.prepare_ms;
-  info["parts_ms"] = {{"inflate", st.inflate_ms},
-                      {"raster", st.raster_ms},
-                      {"skeleton", st.skeleton_ms},
-                      {"corner_graph", st.corner_graph_ms}};
-  info["bytes_held"] = st.bytes_held;
-  info["corner_graph_bytes"] = st.corner_graph_bytes;
-  info["raster"] = {st.raster_width, st.raster_height};
-  info["skeleton_vertices"] = st.skeleton_vertices;
-  info["skeleton_arcs"] = st.skeleton_arcs;
-  if (*planner == PlannerKind::kVisibility) info["visibility_ms"] = st.corner_graph_ms;
-  if (edited_pm) {
-    const PrepareStats& es = edited_pm->stats();
-    info["update_ms"] = update_ms;
-    info["update_full"] = flags->Has("full");
-    info["update_boxes"] = {{"block", edit.block.size()}, {"clear", edit.clear.size()}};
-    info["update_parts_ms"] = {{"inflate", es.inflate_ms},
-                               {"raster", es.raster_ms},
-                               {"skeleton", es.skeleton_ms},
-                               {"corner_graph", es.corner_graph_ms}};
-  }
-  WriteJsonLine(stderr, info);
+  WriteJsonLine(stderr, PreparationJson(map, st, s, update ? &*update : nullptr));
   std::fflush(stderr);
 
   size_t n = queries->size();
-  if (*limit > 0 && static_cast<size_t>(*limit) < n) n = static_cast<size_t>(*limit);
+  if (s.limit > 0 && static_cast<size_t>(s.limit) < n) n = static_cast<size_t>(s.limit);
   for (size_t k = 0; k < n; ++k) {
     const auto [start, goal] = QueryPoints(*format, (*queries)[k]);
     PlanRequest req;
     req.start = start;
     req.goal = goal;
-    req.planner = *planner;
+    req.planner = s.planner;
     req.dp = dp;
-    const PlanResult r = Plan(pm, req);
-    nlohmann::ordered_json line;
-    line["id"] = k;
-    line["status"] = std::string(PlanOutcomeName(r.outcome));
-    if (r.ok()) {
-      line["length"] = r.length;
-      line["path"] = PathJson(r.path);
-      line["time_us"] = r.total_us;
-      line["initial_length"] = r.initial_length;
-    } else {
-      line["message"] = r.message;
-      line["time_us"] = r.total_us;
-    }
-    WriteJsonLine(stdout, line);
+    WriteJsonLine(stdout, QueryJson(k, Plan(pm, req)));
   }
   std::fflush(stdout);
   if (std::ferror(stdout)) return PrintError(kName, "error writing stdout", kExitError);
