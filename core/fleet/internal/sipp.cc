@@ -177,68 +177,85 @@ struct State {
   double depart;  // From the parent's node.
 };
 
-}  // namespace
+// One robot's A* over (roadmap node, safe interval) states, the heuristic
+// being the robot's travel time to its goal with no one else about.
+class SafeIntervalSearch {
+ public:
+  SafeIntervalSearch(const Roadmap& roadmap, const RobotSearch& search, ReservationTable& table,
+                     const StopCondition& stop)
+      : roadmap_(roadmap), search_(search), table_(table), stop_(stop), h_(*search.to_goal) {}
 
-SearchResult SearchRobot(const Roadmap& roadmap, const RobotSearch& search, ReservationTable& table,
-                         const StopCondition& stop, TimedPath* path) {
-  const std::vector<double>& h = *search.to_goal;
-  absl::flat_hash_map<int, std::vector<Interval>> intervals;
-  auto intervals_of = [&](int v) -> const std::vector<Interval>& {
-    auto it = intervals.find(v);
-    if (it == intervals.end()) {
-      it = intervals.emplace(v, table.SafeIntervals(roadmap.node(v), search.radius)).first;
+  SearchResult Run(TimedPath* path) {
+    const std::vector<Interval>& start_iv = IntervalsOf(search_.start);
+    if (start_iv.empty() || start_iv[0].lo > 0) return SearchResult::kNoPath;
+    states_.push_back({search_.start, 0, 0.0, -1, 0.0});
+    index_[Key(search_.start, 0)] = 0;
+    open_.push({h_[search_.start] / search_.speed, 0.0, 0});
+    std::vector<char> closed;
+    int64_t expansions = 0;
+    while (!open_.empty()) {
+      auto [f, neg_g, id] = open_.top();
+      open_.pop();
+      const State cur = states_[id];
+      if (-neg_g > cur.g) continue;  // Stale entry.
+      if (static_cast<size_t>(id) < closed.size() && closed[id]) continue;
+      if (closed.size() <= static_cast<size_t>(id)) closed.resize(states_.size(), 0);
+      closed[id] = 1;
+      const Interval here = IntervalsOf(cur.node)[cur.interval];
+      if (cur.node == search_.goal && here.hi == kForever) {
+        TracePath(id, path);
+        return SearchResult::kFound;
+      }
+      if (++expansions % 128 == 0 && stop_.ShouldStop()) return SearchResult::kStopped;
+      if (search_.max_expansions > 0 && expansions > search_.max_expansions) {
+        return SearchResult::kExhausted;
+      }
+      Expand(id, cur, here);
+    }
+    return SearchResult::kNoPath;
+  }
+
+ private:
+  using Item = std::tuple<double, double, int>;  // f, -g (later first on ties), state.
+
+  static uint64_t Key(int node, int interval) {
+    return (static_cast<uint64_t>(node) << 32) | static_cast<uint32_t>(interval);
+  }
+
+  // Safe intervals are computed on first use: most nodes are never reached.
+  const std::vector<Interval>& IntervalsOf(int v) {
+    auto it = intervals_.find(v);
+    if (it == intervals_.end()) {
+      it = intervals_.emplace(v, table_.SafeIntervals(roadmap_.node(v), search_.radius)).first;
     }
     return it->second;
-  };
-  std::vector<State> states;
-  absl::flat_hash_map<uint64_t, int> index;
-  auto key = [](int node, int interval) {
-    return (static_cast<uint64_t>(node) << 32) | static_cast<uint32_t>(interval);
-  };
-  using Item = std::tuple<double, double, int>;  // f, -g (later first on ties), state.
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  }
 
-  const std::vector<Interval>& start_iv = intervals_of(search.start);
-  if (start_iv.empty() || start_iv[0].lo > 0) return SearchResult::kNoPath;
-  states.push_back({search.start, 0, 0.0, -1, 0.0});
-  index[key(search.start, 0)] = 0;
-  open.push({h[search.start] / search.speed, 0.0, 0});
-  std::vector<char> closed;
-  int64_t expansions = 0;
-  while (!open.empty()) {
-    auto [f, neg_g, id] = open.top();
-    open.pop();
-    const State cur = states[id];
-    if (-neg_g > cur.g) continue;  // Stale entry.
-    if (static_cast<size_t>(id) < closed.size() && closed[id]) continue;
-    if (closed.size() <= static_cast<size_t>(id)) closed.resize(states.size(), 0);
-    closed[id] = 1;
-    const Interval here = intervals_of(cur.node)[cur.interval];
-    if (cur.node == search.goal && here.hi == kForever) {
-      std::vector<int> chain;
-      for (int s = id; s >= 0; s = states[s].parent) chain.push_back(s);
-      std::reverse(chain.begin(), chain.end());
-      path->clear();
-      for (size_t k = 0; k < chain.size(); ++k) {
-        const State& st = states[chain[k]];
-        path->push_back({roadmap.node(st.node), st.g});
-        if (k + 1 < chain.size() && states[chain[k + 1]].depart > st.g) {
-          path->push_back({roadmap.node(st.node), states[chain[k + 1]].depart});
-        }
+  // The path from the start to state `id`, with a wait wherever the robot
+  // departs later than it arrived.
+  void TracePath(int id, TimedPath* path) const {
+    std::vector<int> chain;
+    for (int s = id; s >= 0; s = states_[s].parent) chain.push_back(s);
+    std::reverse(chain.begin(), chain.end());
+    path->clear();
+    for (size_t k = 0; k < chain.size(); ++k) {
+      const State& st = states_[chain[k]];
+      path->push_back({roadmap_.node(st.node), st.g});
+      if (k + 1 < chain.size() && states_[chain[k + 1]].depart > st.g) {
+        path->push_back({roadmap_.node(st.node), states_[chain[k + 1]].depart});
       }
-      return SearchResult::kFound;
     }
-    if (++expansions % 128 == 0 && stop.ShouldStop()) return SearchResult::kStopped;
-    if (search.max_expansions > 0 && expansions > search.max_expansions) {
-      return SearchResult::kExhausted;
-    }
-    const Vec2 pv = roadmap.node(cur.node);
-    std::vector<int> near;
-    for (const Roadmap::Edge& e : roadmap.edges(cur.node)) {
-      if (h[e.to] == kForever) continue;
-      const double dur = e.length / search.speed;
-      const Vec2 pu = roadmap.node(e.to);
-      const std::vector<Interval>& ivs = intervals_of(e.to);
+  }
+
+  // Opens or improves every safe interval of every neighbour that the robot
+  // can reach from `cur` while staying within its interval `here`.
+  void Expand(int id, const State& cur, const Interval& here) {
+    const Vec2 pv = roadmap_.node(cur.node);
+    for (const Roadmap::Edge& e : roadmap_.edges(cur.node)) {
+      if (h_[e.to] == kForever) continue;
+      const double dur = e.length / search_.speed;
+      const Vec2 pu = roadmap_.node(e.to);
+      const std::vector<Interval>& ivs = IntervalsOf(e.to);
       bool looked_up = false;
       for (size_t j = 0; j < ivs.size(); ++j) {
         const Interval J = ivs[j];
@@ -249,28 +266,49 @@ SearchResult SearchRobot(const Roadmap& roadmap, const RobotSearch& search, Rese
         if (dmin > dmax) continue;
         if (!looked_up) {
           // Every window of this move lies in [cur.g, here.hi].
-          table.NearMove(pv, pu, dur, cur.g, here.hi, &near);
+          table_.NearMove(pv, pu, dur, cur.g, here.hi, &near_);
           looked_up = true;
         }
         const double dep =
-            table.EarliestDepartureAmong(near, pv, pu, dur, search.radius, dmin, dmax);
+            table_.EarliestDepartureAmong(near_, pv, pu, dur, search_.radius, dmin, dmax);
         if (dep == kForever) continue;
-        const double arr = dep + dur;
-        auto [it, inserted] = index.try_emplace(key(e.to, static_cast<int>(j)), states.size());
-        if (inserted) {
-          states.push_back({e.to, static_cast<int>(j), arr, id, dep});
-        } else {
-          State& st = states[it->second];
-          if (arr >= st.g) continue;
-          st.g = arr;
-          st.parent = id;
-          st.depart = dep;
-        }
-        open.push({arr + h[e.to] / search.speed, -arr, it->second});
+        Relax(e.to, static_cast<int>(j), id, dep, dep + dur);
       }
     }
   }
-  return SearchResult::kNoPath;
+
+  // Arriving at (node, interval) at `arr`, having left the parent at `dep`.
+  void Relax(int node, int interval, int parent, double dep, double arr) {
+    auto [it, inserted] = index_.try_emplace(Key(node, interval), states_.size());
+    if (inserted) {
+      states_.push_back({node, interval, arr, parent, dep});
+    } else {
+      State& st = states_[it->second];
+      if (arr >= st.g) return;
+      st.g = arr;
+      st.parent = parent;
+      st.depart = dep;
+    }
+    open_.push({arr + h_[node] / search_.speed, -arr, it->second});
+  }
+
+  const Roadmap& roadmap_;
+  const RobotSearch& search_;
+  ReservationTable& table_;
+  const StopCondition& stop_;
+  const std::vector<double>& h_;
+  absl::flat_hash_map<int, std::vector<Interval>> intervals_;
+  std::vector<State> states_;
+  absl::flat_hash_map<uint64_t, int> index_;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open_;
+  std::vector<int> near_;  // Scratch: reservations near the move being tried.
+};
+
+}  // namespace
+
+SearchResult SearchRobot(const Roadmap& roadmap, const RobotSearch& search, ReservationTable& table,
+                         const StopCondition& stop, TimedPath* path) {
+  return SafeIntervalSearch(roadmap, search, table, stop).Run(path);
 }
 
 }  // namespace dpnav::fleet_internal
