@@ -61,88 +61,112 @@ nlohmann::ordered_json TimedPathJson(const TimedPath& path) {
   return arr;
 }
 
-}  // namespace
+// The flags once checked.
+struct FleetFlags {
+  std::string map_path;
+  std::string scen_path;
+  int64_t agents = 0;
+  double radius = 0;
+  double speed = 0;
+  double time_limit_seconds = 0;
+  int64_t seed = 0;
+  bool unknown_is_free = false;
+};
 
-int RunPlanFleet(int argc, char** argv) {
-  auto flags = ParsedFlags::Parse(argc, argv, 1, Specs());
-  if (!flags.ok()) {
-    return PrintError(kName, absl::StrCat(flags.status().message(), " (see --help)"), kExitUsage);
-  }
-  if (flags->help_requested()) {
-    PrintUsage(stdout);
-    return kExitOk;
-  }
-  auto map_path = flags->GetRequired("map");
+// kExitOk and *out filled, or the exit code of the error it printed.
+int CheckFlags(const ParsedFlags& flags, FleetFlags* out) {
+  auto map_path = flags.GetRequired("map");
   if (!map_path.ok()) return PrintError(kName, map_path.status().message(), kExitUsage);
-  auto scen_path = flags->GetRequired("scen");
+  auto scen_path = flags.GetRequired("scen");
   if (!scen_path.ok()) return PrintError(kName, scen_path.status().message(), kExitUsage);
-  if (!flags->Has("agents")) return PrintError(kName, "--agents is required", kExitUsage);
-  auto agents = flags->GetInt("agents", 0);
+  if (!flags.Has("agents")) return PrintError(kName, "--agents is required", kExitUsage);
+  auto agents = flags.GetInt("agents", 0);
   if (!agents.ok()) return PrintError(kName, agents.status().message(), kExitUsage);
   if (*agents < 1 || *agents > static_cast<int64_t>(kMaxFleetRobots)) {
     return PrintError(kName, absl::StrCat("--agents must be in 1..", kMaxFleetRobots), kExitUsage);
   }
-  auto radius = flags->GetDouble("radius", std::sqrt(2.0) / 4);
+  auto radius = flags.GetDouble("radius", std::sqrt(2.0) / 4);
   if (!radius.ok()) return PrintError(kName, radius.status().message(), kExitUsage);
   if (!(*radius >= 0)) return PrintError(kName, "--radius must be >= 0", kExitUsage);
-  auto speed = flags->GetDouble("speed", 1);
+  auto speed = flags.GetDouble("speed", 1);
   if (!speed.ok()) return PrintError(kName, speed.status().message(), kExitUsage);
   if (!(*speed > 0) || !std::isfinite(*speed)) {
     return PrintError(kName, "--speed must be > 0", kExitUsage);
   }
-  auto limit = flags->GetDouble("time-limit", 30);
+  auto limit = flags.GetDouble("time-limit", 30);
   if (!limit.ok()) return PrintError(kName, limit.status().message(), kExitUsage);
   if (!(*limit > 0) || *limit > kMaxTimeLimitSeconds) {
     return PrintError(
         kName, absl::StrCat("--time-limit must be in (0, ", kMaxTimeLimitSeconds, "]"), kExitUsage);
   }
-  auto seed = flags->GetInt("seed", 1);
+  auto seed = flags.GetInt("seed", 1);
   if (!seed.ok()) return PrintError(kName, seed.status().message(), kExitUsage);
+  *out = {
+      *std::move(map_path),        *std::move(scen_path), *agents, *radius, *speed, *limit, *seed,
+      flags.Has("unknown-is-free")};
+  return kExitOk;
+}
 
+// The robots of the first lines of the scenario, with the map they move in.
+struct FleetInput {
+  LoadedMap loaded;
+  std::vector<FleetRobot> robots;
+};
+
+// kExitOk and *out filled, or the exit code of the error it printed.
+int LoadInput(const FleetFlags& f, FleetInput* out) {
   MapReadOptions read_opts;
-  read_opts.unknown_is_free = flags->Has("unknown-is-free");
-  auto format = MapFormatFromPath(*map_path);
+  read_opts.unknown_is_free = f.unknown_is_free;
+  auto format = MapFormatFromPath(f.map_path);
   if (!format.ok()) return PrintError(kName, format.status(), kExitError);
-  auto queries = ReadScenarioFile(*scen_path);
+  auto queries = ReadScenarioFile(f.scen_path);
   if (!queries.ok()) return PrintError(kName, queries.status(), kExitError);
-  if (queries->size() < static_cast<size_t>(*agents)) {
-    return PrintError(
-        kName,
-        absl::StrCat("the scenario has ", queries->size(), " lines, fewer than --agents ", *agents),
-        kExitError);
+  if (queries->size() < static_cast<size_t>(f.agents)) {
+    return PrintError(kName,
+                      absl::StrCat("the scenario has ", queries->size(),
+                                   " lines, fewer than --agents ", f.agents),
+                      kExitError);
   }
   PrepareOptions prep_opts;
-  prep_opts.robot_radius = *radius;
-  auto loaded = LoadPreparedMap(*map_path, read_opts, prep_opts);
+  prep_opts.robot_radius = f.radius;
+  auto loaded = LoadPreparedMap(f.map_path, read_opts, prep_opts);
   if (!loaded.ok()) return PrintError(kName, loaded.status(), kExitError);
-
-  std::vector<FleetRobot> robots;
-  for (int64_t k = 0; k < *agents; ++k) {
+  out->loaded = *std::move(loaded);
+  out->robots.clear();
+  for (int64_t k = 0; k < f.agents; ++k) {
     const auto [start, goal] = QueryPoints(*format, (*queries)[k]);
-    robots.push_back({k, start, goal, *radius, *speed});
+    out->robots.push_back({k, start, goal, f.radius, f.speed});
   }
-  // The lower bound: each robot alone, by the exact visibility planner.
-  double lower_bound = 0;
-  int alone_ok = 0;
-  const absl::Time lb_t0 = absl::Now();
+  return kExitOk;
+}
+
+// The sum of the robots' single-robot travel times: no fleet plan beats it.
+struct LowerBound {
+  double seconds = 0;
+  int robots_planned = 0;  // Those the planner found a path for.
+  double ms = 0;
+};
+
+// Each robot alone, by the exact visibility planner.
+LowerBound AloneLowerBound(const PreparedMap& prepared, const std::vector<FleetRobot>& robots) {
+  LowerBound lb;
+  const absl::Time t0 = absl::Now();
   for (const FleetRobot& r : robots) {
     PlanRequest req;
     req.start = r.start;
     req.goal = r.goal;
     req.planner = PlannerKind::kVisibility;
-    const PlanResult res = Plan(*loaded->prepared, req);
+    const PlanResult res = Plan(prepared, req);
     if (res.ok()) {
-      lower_bound += res.length / r.speed;
-      ++alone_ok;
+      lb.seconds += res.length / r.speed;
+      ++lb.robots_planned;
     }
   }
-  const double lower_bound_ms = absl::ToDoubleMilliseconds(absl::Now() - lb_t0);
+  lb.ms = absl::ToDoubleMilliseconds(absl::Now() - t0);
+  return lb;
+}
 
-  FleetOptions options;
-  options.seed = static_cast<uint64_t>(*seed);
-  const StopCondition stop(absl::Now() + absl::Seconds(*limit), {});
-  const FleetResult result = PlanFleet(loaded->map, robots, options, stop);
-
+void PrintRobotLines(const std::vector<FleetRobot>& robots, const FleetResult& result) {
   for (size_t k = 0; k < robots.size(); ++k) {
     const RobotPlan& p = result.robots[k];
     nlohmann::ordered_json line;
@@ -156,25 +180,58 @@ int RunPlanFleet(int argc, char** argv) {
     }
     WriteJsonLine(stdout, line);
   }
+}
+
+void PrintSummaryLine(size_t agents, const FleetResult& result, const LowerBound& lb) {
   nlohmann::ordered_json summary;
-  summary["agents"] = robots.size();
+  summary["agents"] = agents;
   summary["solved"] = result.solved_robots;
   summary["sum_of_costs"] = result.sum_of_costs;
   summary["makespan"] = result.makespan;
   summary["time_ms"] = result.total_ms;
-  summary["lower_bound"] = lower_bound;
+  summary["lower_bound"] = lb.seconds;
   WriteJsonLine(stdout, summary);
+}
+
+void PrintFiguresLine(const Map& map, const FleetResult& result, const LowerBound& lb) {
   nlohmann::ordered_json info;
-  info["map"] = MapName(loaded->map);
+  info["map"] = MapName(map);
   info["all_solved"] = result.solved;
   info["first_solution_ms"] = result.first_solution_ms;
   info["roadmap_ms"] = result.roadmap_ms;
   info["orders_tried"] = result.orders_tried;
   info["improvements"] = result.improvements;
-  info["lower_bound_robots"] = alone_ok;
-  info["lower_bound_ms"] = lower_bound_ms;
+  info["lower_bound_robots"] = lb.robots_planned;
+  info["lower_bound_ms"] = lb.ms;
   if (!result.message.empty()) info["message"] = result.message;
   WriteJsonLine(stderr, info);
+}
+
+}  // namespace
+
+int RunPlanFleet(int argc, char** argv) {
+  auto flags = ParsedFlags::Parse(argc, argv, 1, Specs());
+  if (!flags.ok()) {
+    return PrintError(kName, absl::StrCat(flags.status().message(), " (see --help)"), kExitUsage);
+  }
+  if (flags->help_requested()) {
+    PrintUsage(stdout);
+    return kExitOk;
+  }
+  FleetFlags f;
+  if (int code = CheckFlags(*flags, &f); code != kExitOk) return code;
+  FleetInput input;
+  if (int code = LoadInput(f, &input); code != kExitOk) return code;
+  const LowerBound lb = AloneLowerBound(*input.loaded.prepared, input.robots);
+
+  FleetOptions options;
+  options.seed = static_cast<uint64_t>(f.seed);
+  const StopCondition stop(absl::Now() + absl::Seconds(f.time_limit_seconds), {});
+  const FleetResult result = PlanFleet(input.loaded.map, input.robots, options, stop);
+
+  PrintRobotLines(input.robots, result);
+  PrintSummaryLine(input.robots.size(), result, lb);
+  PrintFiguresLine(input.loaded.map, result, lb);
   std::fflush(stdout);
   if (std::ferror(stdout)) return PrintError(kName, "error writing stdout", kExitError);
   return kExitOk;
