@@ -64,6 +64,131 @@ struct SkeletonGraph::QueryScratch {
       gen = 1;
     }
   }
+
+  // The virtual edges from the start to the ends of its split arcs (or to its
+  // lone vertices).
+  void AddStartEdges(const SkeletonGraph& g) {
+    using VE = VirtualEdge;
+    for (uint32_t i = 0; i < start_att.size(); ++i) {
+      const Attachment& a = start_att[i];
+      if (a.ref & kLoneVertex) {
+        start_edges.push_back(VE{a.ref & ~kLoneVertex, a.dist, i, 0, VE::kLone});
+        continue;
+      }
+      const uint32_t n = g.ChainSize(a.ref);
+      const bool loop = g.arcs_[a.ref].from == g.arcs_[a.ref].to;
+      if (a.pos < n - 1 || loop) {
+        start_edges.push_back(VE{g.arcs_[a.ref].from, a.dist + g.PieceLength(a.ref, a.pos, 0), i, 0,
+                                 VE::kTowardFrom});
+      }
+      if (a.pos > 0) {
+        start_edges.push_back(VE{g.arcs_[a.ref].to, a.dist + g.PieceLength(a.ref, a.pos, n - 1), i,
+                                 0, VE::kTowardTo});
+      }
+    }
+  }
+
+  // The virtual edges from the ends of the goal's split arcs (or its lone
+  // vertices) to the goal, marking those vertices; and the direct edges from
+  // the start to the goal G along a shared arc.
+  void AddGoalEdges(const SkeletonGraph& g, uint32_t G) {
+    using VE = VirtualEdge;
+    for (uint32_t i = 0; i < goal_att.size(); ++i) {
+      const Attachment& a = goal_att[i];
+      if (a.ref & kLoneVertex) {
+        const uint32_t v = a.ref & ~kLoneVertex;
+        goal_edges.push_back(VE{v, a.dist, i, 0, VE::kLone});
+        nodes[v].goal_mark = gen;
+      } else {
+        const uint32_t n = g.ChainSize(a.ref);
+        const bool loop = g.arcs_[a.ref].from == g.arcs_[a.ref].to;
+        if (a.pos < n - 1 || loop) {
+          const uint32_t v = g.arcs_[a.ref].from;
+          goal_edges.push_back(
+              VE{v, a.dist + g.PieceLength(a.ref, 0, a.pos), i, 0, VE::kTowardFrom});
+          nodes[v].goal_mark = gen;
+        }
+        if (a.pos > 0) {
+          const uint32_t v = g.arcs_[a.ref].to;
+          goal_edges.push_back(
+              VE{v, a.dist + g.PieceLength(a.ref, n - 1, a.pos), i, 0, VE::kTowardTo});
+          nodes[v].goal_mark = gen;
+        }
+      }
+      // Start and goal on the same arc (or lone vertex): along it directly.
+      for (uint32_t j = 0; j < start_att.size(); ++j) {
+        const Attachment& s = start_att[j];
+        if (s.ref != a.ref) continue;
+        const double along = (a.ref & kLoneVertex) ? 0 : g.PieceLength(a.ref, s.pos, a.pos);
+        start_edges.push_back(VE{G, s.dist + along + a.dist, j, i, VE::kDirect});
+      }
+    }
+  }
+
+  // A* from S = |vertices| to G = S + 1 over the graph and the virtual edges;
+  // on success the route is filled.
+  PlanOutcome AStar(const SkeletonGraph& g, const Vec2& start, const Vec2& goal,
+                    const StopCondition& stop, uint64_t* expanded) {
+    using VE = VirtualEdge;
+    const uint32_t nv = static_cast<uint32_t>(g.vertices_.size());
+    const uint32_t S = nv, G = nv + 1;
+    // The Euclidean heuristic is consistent: every edge costs at least the
+    // straight distance between its ends.
+    auto h = [&](uint32_t v) {
+      return v < nv ? (g.vertices_[v] - goal).norm() : (v == G ? 0.0 : (start - goal).norm());
+    };
+    heap.clear();
+    auto relax = [&](uint32_t v, double d, uint32_t from, int32_t edge) {
+      Node& x = nodes[v];
+      if (x.stamp != gen) {
+        x.stamp = gen;
+        x.g = kInf;
+      }
+      if (x.closed == gen || d >= x.g) return;
+      x.g = d;
+      x.parent = from;
+      x.edge = edge;
+      heap.push_back({d + h(v), v});
+      std::push_heap(heap.begin(), heap.end(), std::greater<>());
+    };
+    relax(S, 0, S, 0);
+    while (!heap.empty()) {
+      const uint32_t u = heap.front().second;
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+      heap.pop_back();
+      if (nodes[u].closed == gen) continue;
+      nodes[u].closed = gen;
+      if ((++*expanded & 255) == 0 && stop.ShouldStop()) {
+        return stop.Check() == StopReason::kCancelled ? PlanOutcome::kCancelled
+                                                      : PlanOutcome::kDeadlineExceeded;
+      }
+      if (u == G) {
+        route.clear();
+        for (uint32_t v = G; v != S; v = nodes[v].parent) route.push_back({v, nodes[v].edge});
+        std::reverse(route.begin(), route.end());
+        return PlanOutcome::kOk;
+      }
+      const double gu = nodes[u].g;
+      if (u == S) {
+        for (uint32_t e = 0; e < start_edges.size(); ++e) {
+          const VE& ve = start_edges[e];
+          relax(ve.kind == VE::kDirect ? G : ve.vertex, ve.cost, S, -1 - static_cast<int32_t>(e));
+        }
+        continue;
+      }
+      for (uint32_t k = g.adj_start_[u]; k < g.adj_start_[u + 1]; ++k) {
+        const AdjEntry& e = g.adj_[k];
+        relax(e.other, gu + e.length, u, static_cast<int32_t>(e.arc));
+      }
+      if (nodes[u].goal_mark == gen) {
+        for (uint32_t e = 0; e < goal_edges.size(); ++e) {
+          const VE& ve = goal_edges[e];
+          if (ve.vertex == u) relax(G, gu + ve.cost, u, -1 - static_cast<int32_t>(e));
+        }
+      }
+    }
+    return PlanOutcome::kNoPath;
+  }
 };
 
 double SkeletonGraph::PieceLength(uint32_t arc, uint32_t k1, uint32_t k2) const {
@@ -300,121 +425,13 @@ PlanOutcome SkeletonGraph::Search(const Vec2& start, const Vec2& goal, const Sto
                                   QueryScratch* scp, uint64_t* expanded) const {
   QueryScratch& sc = *scp;
   const uint32_t nv = static_cast<uint32_t>(vertices_.size());
-  const uint32_t S = nv, G = nv + 1;
   sc.Prepare(nv + 2);
-  const uint32_t gen = sc.gen;
-
   // Virtual edges of the split arcs.
-  using VE = VirtualEdge;
   sc.start_edges.clear();
   sc.goal_edges.clear();
-  for (uint32_t i = 0; i < sc.start_att.size(); ++i) {
-    const Attachment& a = sc.start_att[i];
-    if (a.ref & kLoneVertex) {
-      sc.start_edges.push_back(VE{a.ref & ~kLoneVertex, a.dist, i, 0, VE::kLone});
-      continue;
-    }
-    const uint32_t n = ChainSize(a.ref);
-    const bool loop = arcs_[a.ref].from == arcs_[a.ref].to;
-    if (a.pos < n - 1 || loop) {
-      sc.start_edges.push_back(
-          VE{arcs_[a.ref].from, a.dist + PieceLength(a.ref, a.pos, 0), i, 0, VE::kTowardFrom});
-    }
-    if (a.pos > 0) {
-      sc.start_edges.push_back(
-          VE{arcs_[a.ref].to, a.dist + PieceLength(a.ref, a.pos, n - 1), i, 0, VE::kTowardTo});
-    }
-  }
-  for (uint32_t i = 0; i < sc.goal_att.size(); ++i) {
-    const Attachment& a = sc.goal_att[i];
-    if (a.ref & kLoneVertex) {
-      const uint32_t v = a.ref & ~kLoneVertex;
-      sc.goal_edges.push_back(VE{v, a.dist, i, 0, VE::kLone});
-      sc.nodes[v].goal_mark = gen;
-    } else {
-      const uint32_t n = ChainSize(a.ref);
-      const bool loop = arcs_[a.ref].from == arcs_[a.ref].to;
-      if (a.pos < n - 1 || loop) {
-        const uint32_t v = arcs_[a.ref].from;
-        sc.goal_edges.push_back(
-            VE{v, a.dist + PieceLength(a.ref, 0, a.pos), i, 0, VE::kTowardFrom});
-        sc.nodes[v].goal_mark = gen;
-      }
-      if (a.pos > 0) {
-        const uint32_t v = arcs_[a.ref].to;
-        sc.goal_edges.push_back(
-            VE{v, a.dist + PieceLength(a.ref, n - 1, a.pos), i, 0, VE::kTowardTo});
-        sc.nodes[v].goal_mark = gen;
-      }
-    }
-    // Start and goal on the same arc (or lone vertex): along it directly.
-    for (uint32_t j = 0; j < sc.start_att.size(); ++j) {
-      const Attachment& s = sc.start_att[j];
-      if (s.ref != a.ref) continue;
-      const double along = (a.ref & kLoneVertex) ? 0 : PieceLength(a.ref, s.pos, a.pos);
-      sc.start_edges.push_back(VE{G, s.dist + along + a.dist, j, i, VE::kDirect});
-    }
-  }
-
-  // A* with the Euclidean heuristic (consistent: every edge costs at least
-  // the straight distance between its ends).
-  auto h = [&](uint32_t v) {
-    return v < nv ? (vertices_[v] - goal).norm() : (v == G ? 0.0 : (start - goal).norm());
-  };
-  auto& heap = sc.heap;
-  heap.clear();
-  auto relax = [&](uint32_t v, double d, uint32_t from, int32_t edge) {
-    QueryScratch::Node& x = sc.nodes[v];
-    if (x.stamp != gen) {
-      x.stamp = gen;
-      x.g = kInf;
-    }
-    if (x.closed == gen || d >= x.g) return;
-    x.g = d;
-    x.parent = from;
-    x.edge = edge;
-    heap.push_back({d + h(v), v});
-    std::push_heap(heap.begin(), heap.end(), std::greater<>());
-  };
-  relax(S, 0, S, 0);
-  while (!heap.empty()) {
-    const uint32_t u = heap.front().second;
-    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
-    heap.pop_back();
-    if (sc.nodes[u].closed == gen) continue;
-    sc.nodes[u].closed = gen;
-    if ((++*expanded & 255) == 0 && stop.ShouldStop()) {
-      return stop.Check() == StopReason::kCancelled ? PlanOutcome::kCancelled
-                                                    : PlanOutcome::kDeadlineExceeded;
-    }
-    if (u == G) {
-      sc.route.clear();
-      for (uint32_t v = G; v != S; v = sc.nodes[v].parent) {
-        sc.route.push_back({v, sc.nodes[v].edge});
-      }
-      std::reverse(sc.route.begin(), sc.route.end());
-      return PlanOutcome::kOk;
-    }
-    const double gu = sc.nodes[u].g;
-    if (u == S) {
-      for (uint32_t e = 0; e < sc.start_edges.size(); ++e) {
-        const VE& ve = sc.start_edges[e];
-        relax(ve.kind == VE::kDirect ? G : ve.vertex, ve.cost, S, -1 - static_cast<int32_t>(e));
-      }
-      continue;
-    }
-    for (uint32_t k = adj_start_[u]; k < adj_start_[u + 1]; ++k) {
-      const AdjEntry& e = adj_[k];
-      relax(e.other, gu + e.length, u, static_cast<int32_t>(e.arc));
-    }
-    if (sc.nodes[u].goal_mark == gen) {
-      for (uint32_t e = 0; e < sc.goal_edges.size(); ++e) {
-        const VE& ve = sc.goal_edges[e];
-        if (ve.vertex == u) relax(G, gu + ve.cost, u, -1 - static_cast<int32_t>(e));
-      }
-    }
-  }
-  return PlanOutcome::kNoPath;
+  sc.AddStartEdges(*this);
+  sc.AddGoalEdges(*this, nv + 1);
+  return sc.AStar(*this, start, goal, stop, expanded);
 }
 
 PlanOutcome SkeletonGraph::ShortestPath(const Vec2& start, const Vec2& goal,
