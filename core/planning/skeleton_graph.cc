@@ -189,6 +189,100 @@ struct SkeletonGraph::QueryScratch {
     }
     return PlanOutcome::kNoPath;
   }
+
+  // Attaches start and goal to the skeleton and searches; kNoPath when either
+  // has no attachment.
+  PlanOutcome AttachAndSearch(const SkeletonGraph& g, const Vec2& start, const Vec2& goal,
+                              const CollisionChecker& checker, const StopCondition& stop,
+                              uint64_t* checks, uint64_t* expanded) {
+    const PlanOutcome stopped = stop.Check() == StopReason::kCancelled
+                                    ? PlanOutcome::kCancelled
+                                    : PlanOutcome::kDeadlineExceeded;
+    // Attachments of p: visible skeleton pixels; when none is found within
+    // kMaxMisses blocked candidates, the raster walk; when that fails too, the
+    // visible search without the cap.
+    constexpr int kMaxMisses = 256;
+    auto attach = [&](const Vec2& p, std::vector<Attachment>* att, std::vector<Vec2>* via,
+                      bool* walked) {
+      bool capped = false;
+      if (!g.FindAttachments(p, checker, stop, kMaxMisses, att, checks, &capped)) return false;
+      if (!att->empty()) return true;
+      *walked = true;
+      if (!g.WalkToSkeleton(p, checker, stop, att, via, checks)) return false;
+      if (!att->empty() || !capped) return true;
+      return g.FindAttachments(p, checker, stop, -1, att, checks, &capped);
+    };
+    start_via.clear();
+    goal_via.clear();
+    bool walked_start = false, walked_goal = false;
+    if (!attach(start, &start_att, &start_via, &walked_start) ||
+        !attach(goal, &goal_att, &goal_via, &walked_goal)) {
+      return stopped;
+    }
+    if (start_att.empty() || goal_att.empty()) return PlanOutcome::kNoPath;
+    PlanOutcome outcome = g.Search(start, goal, stop, this, expanded);
+    if (outcome != PlanOutcome::kNoPath || (walked_start && walked_goal)) return outcome;
+    // The visible pixels may all lie in other raster components (seen through
+    // gaps finer than a cell): walk the raster too and search again.
+    if (!walked_start && !g.WalkToSkeleton(start, checker, stop, &start_att, &start_via, checks)) {
+      return stopped;
+    }
+    if (!walked_goal && !g.WalkToSkeleton(goal, checker, stop, &goal_att, &goal_via, checks)) {
+      return stopped;
+    }
+    return g.Search(start, goal, stop, this, expanded);
+  }
+
+  // Appends the found route's geometry, from the start's attachment to the
+  // goal's, to *out.
+  void AppendRoute(const SkeletonGraph& g, const CollisionChecker& checker, Polyline* path,
+                   uint64_t* checks) const {
+    using VE = VirtualEdge;
+    Polyline& out = *path;
+    auto start_prefix = [&](const Attachment& a) {
+      out.insert(out.end(), start_via.begin() + a.via_begin, start_via.begin() + a.via_end);
+      out.push_back(a.point);
+    };
+    auto goal_suffix = [&](const Attachment& a) {
+      out.push_back(a.point);
+      for (uint32_t k = a.via_end; k > a.via_begin; --k) out.push_back(goal_via[k - 1]);
+    };
+    const uint32_t S = static_cast<uint32_t>(g.vertices_.size()), G = S + 1;
+    uint32_t at = S;
+    for (const auto& [v, edge] : route) {
+      if (at == S) {
+        const VE& ve = start_edges[-1 - edge];
+        const Attachment& a = start_att[ve.att];
+        start_prefix(a);
+        if (ve.kind == VE::kTowardFrom) {
+          g.AppendPiece(a.ref, a.pos, 0, checker, &out, checks);
+        } else if (ve.kind == VE::kTowardTo) {
+          g.AppendPiece(a.ref, a.pos, g.ChainSize(a.ref) - 1, checker, &out, checks);
+        } else if (ve.kind == VE::kDirect) {
+          const Attachment& b = goal_att[ve.att_goal];
+          if (!(a.ref & kLoneVertex)) g.AppendPiece(a.ref, a.pos, b.pos, checker, &out, checks);
+          goal_suffix(b);
+        }
+      } else if (v == G) {
+        const VE& ve = goal_edges[-1 - edge];
+        const Attachment& a = goal_att[ve.att];
+        if (ve.kind == VE::kTowardFrom) {
+          g.AppendPiece(a.ref, 0, a.pos, checker, &out, checks);
+        } else if (ve.kind == VE::kTowardTo) {
+          g.AppendPiece(a.ref, g.ChainSize(a.ref) - 1, a.pos, checker, &out, checks);
+        }
+        goal_suffix(a);
+      } else {
+        const Arc& arc = g.arcs_[edge];
+        if (arc.from == at) {
+          out.insert(out.end(), arc.polyline.begin() + 1, arc.polyline.end());
+        } else {
+          out.insert(out.end(), arc.polyline.rbegin() + 1, arc.polyline.rend());
+        }
+      }
+      at = v;
+    }
+  }
 };
 
 double SkeletonGraph::PieceLength(uint32_t arc, uint32_t k1, uint32_t k2) const {
@@ -447,49 +541,8 @@ PlanOutcome SkeletonGraph::ShortestPath(const Vec2& start, const Vec2& goal,
   }
   static thread_local QueryScratch sc;
   uint64_t checks = 0, expanded = 0;
-  const PlanOutcome stopped = stop.Check() == StopReason::kCancelled
-                                  ? PlanOutcome::kCancelled
-                                  : PlanOutcome::kDeadlineExceeded;
-  PlanOutcome outcome = PlanOutcome::kNoPath;
-  // Attachments of p: visible skeleton pixels; when none is found within
-  // kMaxMisses blocked candidates, the raster walk; when that fails too, the
-  // visible search without the cap.
-  constexpr int kMaxMisses = 256;
-  auto attach = [&](const Vec2& p, std::vector<Attachment>* att, std::vector<Vec2>* via,
-                    bool* walked) {
-    bool capped = false;
-    if (!FindAttachments(p, checker, stop, kMaxMisses, att, &checks, &capped)) return false;
-    if (!att->empty()) return true;
-    *walked = true;
-    if (!WalkToSkeleton(p, checker, stop, att, via, &checks)) return false;
-    if (!att->empty() || !capped) return true;
-    return FindAttachments(p, checker, stop, -1, att, &checks, &capped);
-  };
-  [&] {
-    sc.start_via.clear();
-    sc.goal_via.clear();
-    bool walked_start = false, walked_goal = false;
-    if (!attach(start, &sc.start_att, &sc.start_via, &walked_start) ||
-        !attach(goal, &sc.goal_att, &sc.goal_via, &walked_goal)) {
-      outcome = stopped;
-      return;
-    }
-    if (sc.start_att.empty() || sc.goal_att.empty()) return;  // kNoPath.
-    outcome = Search(start, goal, stop, &sc, &expanded);
-    if (outcome != PlanOutcome::kNoPath || (walked_start && walked_goal)) return;
-    // The visible pixels may all lie in other raster components (seen through
-    // gaps finer than a cell): walk the raster too and search again.
-    if (!walked_start &&
-        !WalkToSkeleton(start, checker, stop, &sc.start_att, &sc.start_via, &checks)) {
-      outcome = stopped;
-      return;
-    }
-    if (!walked_goal && !WalkToSkeleton(goal, checker, stop, &sc.goal_att, &sc.goal_via, &checks)) {
-      outcome = stopped;
-      return;
-    }
-    outcome = Search(start, goal, stop, &sc, &expanded);
-  }();
+  const PlanOutcome outcome =
+      sc.AttachAndSearch(*this, start, goal, checker, stop, &checks, &expanded);
   ctr->expanded_nodes += expanded;
   if (outcome != PlanOutcome::kOk) {
     ctr->collision_checks += checks;
@@ -499,54 +552,10 @@ PlanOutcome SkeletonGraph::ShortestPath(const Vec2& start, const Vec2& goal,
     }
     return outcome;
   }
-
   // The route's geometry.
-  using VE = VirtualEdge;
   Polyline& out = *path;
   out.push_back(start);
-  auto start_prefix = [&](const Attachment& a) {
-    out.insert(out.end(), sc.start_via.begin() + a.via_begin, sc.start_via.begin() + a.via_end);
-    out.push_back(a.point);
-  };
-  auto goal_suffix = [&](const Attachment& a) {
-    out.push_back(a.point);
-    for (uint32_t k = a.via_end; k > a.via_begin; --k) out.push_back(sc.goal_via[k - 1]);
-  };
-  const uint32_t S = static_cast<uint32_t>(vertices_.size()), G = S + 1;
-  uint32_t at = S;
-  for (const auto& [v, edge] : sc.route) {
-    if (at == S) {
-      const VE& ve = sc.start_edges[-1 - edge];
-      const Attachment& a = sc.start_att[ve.att];
-      start_prefix(a);
-      if (ve.kind == VE::kTowardFrom) {
-        AppendPiece(a.ref, a.pos, 0, checker, &out, &checks);
-      } else if (ve.kind == VE::kTowardTo) {
-        AppendPiece(a.ref, a.pos, ChainSize(a.ref) - 1, checker, &out, &checks);
-      } else if (ve.kind == VE::kDirect) {
-        const Attachment& b = sc.goal_att[ve.att_goal];
-        if (!(a.ref & kLoneVertex)) AppendPiece(a.ref, a.pos, b.pos, checker, &out, &checks);
-        goal_suffix(b);
-      }
-    } else if (v == G) {
-      const VE& ve = sc.goal_edges[-1 - edge];
-      const Attachment& a = sc.goal_att[ve.att];
-      if (ve.kind == VE::kTowardFrom) {
-        AppendPiece(a.ref, 0, a.pos, checker, &out, &checks);
-      } else if (ve.kind == VE::kTowardTo) {
-        AppendPiece(a.ref, ChainSize(a.ref) - 1, a.pos, checker, &out, &checks);
-      }
-      goal_suffix(a);
-    } else {
-      const Arc& arc = arcs_[edge];
-      if (arc.from == at) {
-        out.insert(out.end(), arc.polyline.begin() + 1, arc.polyline.end());
-      } else {
-        out.insert(out.end(), arc.polyline.rbegin() + 1, arc.polyline.rend());
-      }
-    }
-    at = v;
-  }
+  sc.AppendRoute(*this, checker, &out, &checks);
   out.push_back(goal);
   out.erase(std::unique(out.begin(), out.end()), out.end());
   if (out.size() == 1) out.push_back(goal);
