@@ -128,6 +128,57 @@ void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uin
   }
 }
 
+// The grid nodes' tangent quadrants and the lists GridPairs enumerates
+// candidates from. Nodes are in row-major order (y, then x). Per family
+// (k & 1): node ids and row offsets; all nodes: row offsets; columns: ids
+// sorted by (x, y).
+struct GridIndex {
+  std::vector<int> kind;
+  std::vector<uint32_t> fam[2];
+  std::vector<uint32_t> fam_row[2];
+  std::vector<uint32_t> row_start, col_start;
+  std::vector<uint32_t> col, col_pos;
+};
+
+GridIndex IndexGrid(const planning_internal::PaddedGrid& grid,
+                    const std::vector<std::pair<int, int>>& lattice,
+                    const std::vector<uint8_t>& quads) {
+  const uint32_t n = static_cast<uint32_t>(lattice.size());
+  const int rows = grid.height() + 1, cols = grid.width() + 1;
+  GridIndex idx;
+  std::vector<int>& kind = idx.kind;
+  kind.resize(n);
+  for (uint32_t v = 0; v < n; ++v) kind[v] = __builtin_ctz(quads[v]);
+  auto& fam = idx.fam;
+  auto& fam_row = idx.fam_row;
+  std::vector<uint32_t>& row_start = idx.row_start;
+  row_start.assign(rows + 1, 0);
+  for (int f = 0; f < 2; ++f) fam_row[f].assign(rows + 1, 0);
+  std::vector<uint32_t>& col_start = idx.col_start;
+  col_start.assign(cols + 1, 0);
+  for (uint32_t v = 0; v < n; ++v) {
+    const int f = kind[v] & 1;
+    fam[f].push_back(v);
+    ++fam_row[f][lattice[v].second + 1];
+    ++row_start[lattice[v].second + 1];
+    ++col_start[lattice[v].first + 1];
+  }
+  for (int y = 0; y < rows; ++y) {
+    row_start[y + 1] += row_start[y];
+    for (int f = 0; f < 2; ++f) fam_row[f][y + 1] += fam_row[f][y];
+  }
+  for (int x = 0; x < cols; ++x) col_start[x + 1] += col_start[x];
+  idx.col.resize(n);
+  idx.col_pos.resize(n);
+  std::vector<uint32_t> fill(col_start.begin(), col_start.end() - 1);
+  for (uint32_t v = 0; v < n; ++v) {
+    const uint32_t at = fill[lattice[v].first]++;
+    idx.col[at] = v;
+    idx.col_pos[v] = at;
+  }
+  return idx;
+}
+
 // The visible, tangent pairs of grid nodes. Each grid node has exactly one
 // tangent quadrant k, and planning_internal::Taut allows a pair (a below b, or left of
 // it in the same row) only in these cases (u = b - a):
@@ -144,37 +195,15 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
                        const std::vector<uint8_t>& quads, const StopCondition& stop,
                        AddPair&& add_pair) {
   const uint32_t n = static_cast<uint32_t>(lattice.size());
-  const int rows = grid.height() + 1, cols = grid.width() + 1;
-  std::vector<int> kind(n);
-  for (uint32_t v = 0; v < n; ++v) kind[v] = __builtin_ctz(quads[v]);
-  // Nodes are in row-major order (y, then x). Per family (k & 1): node ids
-  // and row offsets; all nodes: row offsets; columns: ids sorted by (x, y).
-  std::vector<uint32_t> fam[2];
-  std::vector<uint32_t> fam_row[2];
-  std::vector<uint32_t> row_start(rows + 1, 0);
-  for (int f = 0; f < 2; ++f) fam_row[f].assign(rows + 1, 0);
-  std::vector<uint32_t> col_start(cols + 1, 0);
-  for (uint32_t v = 0; v < n; ++v) {
-    const int f = kind[v] & 1;
-    fam[f].push_back(v);
-    ++fam_row[f][lattice[v].second + 1];
-    ++row_start[lattice[v].second + 1];
-    ++col_start[lattice[v].first + 1];
-  }
-  for (int y = 0; y < rows; ++y) {
-    row_start[y + 1] += row_start[y];
-    for (int f = 0; f < 2; ++f) fam_row[f][y + 1] += fam_row[f][y];
-  }
-  for (int x = 0; x < cols; ++x) col_start[x + 1] += col_start[x];
-  std::vector<uint32_t> col(n), col_pos(n);
-  {
-    std::vector<uint32_t> fill(col_start.begin(), col_start.end() - 1);
-    for (uint32_t v = 0; v < n; ++v) {
-      const uint32_t at = fill[lattice[v].first]++;
-      col[at] = v;
-      col_pos[v] = at;
-    }
-  }
+  const int rows = grid.height() + 1;
+  const GridIndex idx = IndexGrid(grid, lattice, quads);
+  const std::vector<int>& kind = idx.kind;
+  const auto& fam = idx.fam;
+  const auto& fam_row = idx.fam_row;
+  const std::vector<uint32_t>& row_start = idx.row_start;
+  const std::vector<uint32_t>& col_start = idx.col_start;
+  const std::vector<uint32_t>& col = idx.col;
+  const std::vector<uint32_t>& col_pos = idx.col_pos;
 
   constexpr int kBlockers = 4;
   std::pair<int, int> blockers[kBlockers];
