@@ -179,6 +179,30 @@ GridIndex IndexGrid(const planning_internal::PaddedGrid& grid,
   return idx;
 }
 
+// The cells that most recently blocked a candidate, most recent first (a
+// cell that blocked one candidate often blocks the next).
+struct RecentBlockers {
+  static constexpr int kMax = 4;
+  std::pair<int, int> cells[kMax];
+  int size = 0;
+
+  // True when one of them blocks the open segment; that one moves to the front.
+  bool Block(int xa, int ya, int xb, int yb) {
+    for (int k = 0; k < size; ++k) {
+      if (planning_internal::SegmentCrossesCell(xa, ya, xb, yb, cells[k].first, cells[k].second)) {
+        std::rotate(cells, cells + k, cells + k + 1);  // Move to front.
+        return true;
+      }
+    }
+    return false;
+  }
+  void Add(std::pair<int, int> cell) {
+    size = std::min(size + 1, kMax);
+    std::rotate(cells, cells + size - 1, cells + size);
+    cells[0] = cell;
+  }
+};
+
 // The visible, tangent pairs of grid nodes. Each grid node has exactly one
 // tangent quadrant k, and planning_internal::Taut allows a pair (a below b, or left of
 // it in the same row) only in these cases (u = b - a):
@@ -205,27 +229,15 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
   const std::vector<uint32_t>& col = idx.col;
   const std::vector<uint32_t>& col_pos = idx.col_pos;
 
-  constexpr int kBlockers = 4;
-  std::pair<int, int> blockers[kBlockers];
-  int num_blockers = 0;
+  RecentBlockers blockers;
   int xa = 0, ya = 0;
   uint32_t a = 0;
   auto try_pair = [&](uint32_t b) -> absl::Status {
     const auto [xb, yb] = lattice[b];
-    for (int k = 0; k < num_blockers; ++k) {
-      if (planning_internal::SegmentCrossesCell(xa, ya, xb, yb, blockers[k].first,
-                                                blockers[k].second)) {
-        std::rotate(blockers, blockers + k, blockers + k + 1);  // Move to front.
-        return absl::OkStatus();
-      }
-    }
+    if (blockers.Block(xa, ya, xb, yb)) return absl::OkStatus();
     std::pair<int, int> blocker{std::numeric_limits<int>::min(), 0};
     if (grid.OpenSegmentFree(xa, ya, xb, yb, &blocker)) return add_pair(a, b);
-    if (blocker.first != std::numeric_limits<int>::min()) {
-      num_blockers = std::min(num_blockers + 1, kBlockers);
-      std::rotate(blockers, blockers + num_blockers - 1, blockers + num_blockers);
-      blockers[0] = blocker;
-    }
+    if (blocker.first != std::numeric_limits<int>::min()) blockers.Add(blocker);
     return absl::OkStatus();
   };
 
@@ -235,7 +247,7 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
     ya = lattice[a].second;
     const int ka = kind[a];
     const int f = ka & 1;
-    num_blockers = 0;
+    blockers.size = 0;
     // Diagonal pairs: rows above, left of a (family 0) or right of it (family 1).
     const std::vector<uint32_t>& ids = fam[f];
     for (int y = ya + 1; y < rows; ++y) {
@@ -255,7 +267,7 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
     }
     // The same row, to the right.
     if (ka == 0 || ka == 3) {
-      num_blockers = 0;
+      blockers.size = 0;
       for (uint32_t b = a + 1; b < row_start[ya + 1]; ++b) {
         if (kind[b] != 1 && kind[b] != 2) continue;
         if (absl::Status s = try_pair(b); !s.ok()) return s;
@@ -263,7 +275,7 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
     }
     // The same column, above.
     if (ka == 0 || ka == 1) {
-      num_blockers = 0;
+      blockers.size = 0;
       for (uint32_t k = col_pos[a] + 1; k < col_start[xa + 1]; ++k) {
         const uint32_t b = col[k];
         if (kind[b] != 2 && kind[b] != 3) continue;
