@@ -442,6 +442,34 @@ SearchScratch& ThreadScratch() {
 
 constexpr uint32_t kPollEvery = 256;
 
+// The start's edges, unchecked, into the heap: to every node, tangent at the
+// node's end (a node on the start itself needs neither tangency nor a test).
+void SeedStartEdges(const std::vector<Vec2>& nodes, const std::vector<uint8_t>& quadrants,
+                    const Vec2& start, const Vec2& goal, SearchScratch* s) {
+  const uint32_t n = static_cast<uint32_t>(nodes.size());
+  for (uint32_t q = 0; q < n; ++q) {
+    const Vec2 d = start - nodes[q];
+    const bool on_start = d.x() == 0 && d.y() == 0;
+    if (!on_start && !Taut(quadrants[q], d)) continue;
+    const double g = on_start ? 0.0 : d.norm();
+    const double h = (nodes[q] - goal).norm();
+    s->heap.push_back({g + h, g, q, kNone, !on_start});  // Heapified below, in O(n).
+  }
+  std::make_heap(s->heap.begin(), s->heap.end(), std::greater<SearchScratch::Item>());
+}
+
+// The path from the closed goal node back to the start, reversed;
+// coincident points (start or goal on a node) collapse.
+void TracePath(const std::vector<Vec2>& nodes, const SearchScratch& s, uint32_t goal_id,
+               const Vec2& start, const Vec2& goal, Polyline* path) {
+  Polyline rev{goal};
+  for (uint32_t v = s.parent[goal_id]; v != kNone; v = s.parent[v]) {
+    if (nodes[v] != rev.back()) rev.push_back(nodes[v]);
+  }
+  if (start != rev.back()) rev.push_back(start);
+  path->assign(rev.rbegin(), rev.rend());
+}
+
 }  // namespace
 
 PlanOutcome VisibilityGraph::ShortestPath(const Vec2& start, const Vec2& goal,
@@ -470,16 +498,7 @@ PlanOutcome VisibilityGraph::ShortestPath(const Vec2& start, const Vec2& goal,
   auto h = [&](uint32_t v) { return (nodes_[v] - goal).norm(); };
   auto pos = [&](uint32_t v) -> const Vec2& { return v == goal_id ? goal : nodes_[v]; };
 
-  // The start's edges: to every node, tangent at the node's end (a node on
-  // the start itself needs neither tangency nor a test).
-  for (uint32_t q = 0; q < n; ++q) {
-    const Vec2 d = start - nodes_[q];
-    const bool on_start = d.x() == 0 && d.y() == 0;
-    if (!on_start && !Taut(quadrants_[q], d)) continue;
-    const double g = on_start ? 0.0 : d.norm();
-    s.heap.push_back({g + h(q), g, q, kNone, !on_start});  // Heapified below, in O(n).
-  }
-  std::make_heap(s.heap.begin(), s.heap.end(), std::greater<SearchScratch::Item>());
+  SeedStartEdges(nodes_, quadrants_, start, goal, &s);
 
   // A* (the Euclidean heuristic is consistent, so a node's first checked pop
   // is its shortest distance).
@@ -521,13 +540,7 @@ PlanOutcome VisibilityGraph::ShortestPath(const Vec2& start, const Vec2& goal,
   }
   if (!found) return finish(PlanOutcome::kNoPath);
 
-  // Goal back to start; coincident points (start or goal on a node) collapse.
-  Polyline rev{goal};
-  for (uint32_t v = s.parent[goal_id]; v != kNone; v = s.parent[v]) {
-    if (nodes_[v] != rev.back()) rev.push_back(nodes_[v]);
-  }
-  if (start != rev.back()) rev.push_back(start);
-  path->assign(rev.rbegin(), rev.rend());
+  TracePath(nodes_, s, goal_id, start, goal, path);
   return finish(PlanOutcome::kOk);
 }
 
