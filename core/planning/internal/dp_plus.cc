@@ -88,17 +88,7 @@ class Refiner {
     if (path.size() <= 2) return PlanOutcome::kOk;
     const Vec2 s = path.front(), g = path.back();
 
-    // Everything later lies in the initial path's bounding box or in the
-    // ellipse of its length.
-    Box region{s, s};
-    for (const Vec2& p : path) {
-      region.min = region.min.cwiseMin(p);
-      region.max = region.max.cwiseMax(p);
-    }
-    const Box ell = EllipseBounds(s, g, PathLength(path));
-    region.min = region.min.cwiseMin(ell.min);
-    region.max = region.max.cwiseMax(ell.max);
-    view_.Focus(region);
+    FocusOn(path);
 
     // 1. Taut.
     Polyline best = path;
@@ -114,31 +104,10 @@ class Refiner {
 
     // 2. With the map's visibility graph: the exact bounded search over it.
     if (visibility_ != nullptr && length > (g - s).norm() * (1 + 1e-12)) {
-      VisSearchStats vs;
-      const bool shorter = BoundedVisibilitySearch(*visibility_, checker_, &view_, s, g, length,
-                                                   stop, &candidate_, &vs);
-      checks_ += vs.collision_checks;
-      iterations_ += 1;
-      if (vs.stopped != StopReason::kNone) {
+      PlanOutcome outcome = PlanOutcome::kOk;
+      if (SearchVisibility(s, g, length, stop, &best, &outcome)) {
         *out = Dedup(best);
-        return FromStop(vs.stopped);
-      }
-      // The graph's edges were tested when it was built; the path is
-      // confirmed with the map's checker all the same (never an invalid path).
-      // Without a shorter path the taut one is the optimum. (A graph path
-      // that the checker rejects would be a bug; the corner search below
-      // then still runs.)
-      bool settled = !shorter;
-      if (shorter) {
-        checks_ += candidate_.size() - 1;
-        if (checker_.PathFree(candidate_) && PathLength(candidate_) < length) {
-          best.swap(candidate_);
-          settled = true;
-        }
-      }
-      if (settled) {
-        *out = Dedup(best);
-        return PlanOutcome::kOk;
+        return outcome;
       }
     }
 
@@ -187,6 +156,52 @@ class Refiner {
 
  private:
   static constexpr int kMaxPasses = 1000;
+
+  // Focuses the view on what everything later lies in: the initial path's
+  // bounding box and the ellipse of its length.
+  void FocusOn(const Polyline& path) {
+    const Vec2 s = path.front(), g = path.back();
+    Box region{s, s};
+    for (const Vec2& p : path) {
+      region.min = region.min.cwiseMin(p);
+      region.max = region.max.cwiseMax(p);
+    }
+    const Box ell = EllipseBounds(s, g, PathLength(path));
+    region.min = region.min.cwiseMin(ell.min);
+    region.max = region.max.cwiseMax(ell.max);
+    view_.Focus(region);
+  }
+
+  // The exact bounded search over the map's visibility graph from *best (of
+  // `length`). True when it settles the answer (*best is then the optimum,
+  // *outcome kOk) or the search stopped (*outcome says why).
+  bool SearchVisibility(const Vec2& s, const Vec2& g, double length, const StopCondition& stop,
+                        Polyline* best, PlanOutcome* outcome) {
+    VisSearchStats vs;
+    const bool shorter = BoundedVisibilitySearch(*visibility_, checker_, &view_, s, g, length, stop,
+                                                 &candidate_, &vs);
+    checks_ += vs.collision_checks;
+    iterations_ += 1;
+    if (vs.stopped != StopReason::kNone) {
+      *outcome = FromStop(vs.stopped);
+      return true;
+    }
+    // The graph's edges were tested when it was built; the path is
+    // confirmed with the map's checker all the same (never an invalid path).
+    // Without a shorter path the taut one is the optimum. (A graph path
+    // that the checker rejects would be a bug; the corner search
+    // then still runs.)
+    bool settled = !shorter;
+    if (shorter) {
+      checks_ += candidate_.size() - 1;
+      if (checker_.PathFree(candidate_) && PathLength(candidate_) < length) {
+        best->swap(candidate_);
+        settled = true;
+      }
+    }
+    *outcome = PlanOutcome::kOk;
+    return settled;
+  }
 
   // Pulls *path taut without tests, then tests the result once. False (and
   // *path undefined) when the result is not free or not shorter.
