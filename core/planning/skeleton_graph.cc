@@ -20,6 +20,28 @@ using planning_internal::kDj;
 using planning_internal::kInf;
 using planning_internal::SimplifyChain;
 
+namespace {
+
+// Calls visit(x, y) for each block of the square ring `ring` blocks away from
+// block (bi, bj) (ring 0: that block).
+template <typename Visit>
+void ForRingBlocks(int bi, int bj, int ring, Visit&& visit) {
+  if (ring == 0) {
+    visit(bi, bj);
+    return;
+  }
+  for (int x = bi - ring; x <= bi + ring; ++x) {
+    visit(x, bj - ring);
+    visit(x, bj + ring);
+  }
+  for (int y = bj - ring + 1; y <= bj + ring - 1; ++y) {
+    visit(bi - ring, y);
+    visit(bi + ring, y);
+  }
+}
+
+}  // namespace
+
 struct SkeletonGraph::Attachment {
   uint32_t ref = 0;  // Arc id or kLoneVertex | vertex.
   uint32_t pos = 0;  // Along the arc's chain.
@@ -383,20 +405,7 @@ bool SkeletonGraph::FindAttachments(const Vec2& p, const CollisionChecker& check
   uint64_t tested = 0;
   for (int ring = 0;; ++ring) {
     const size_t old_size = pool.size();
-    if (ring <= max_ring) {
-      if (ring == 0) {
-        add_block(bi, bj);
-      } else {
-        for (int x = bi - ring; x <= bi + ring; ++x) {
-          add_block(x, bj - ring);
-          add_block(x, bj + ring);
-        }
-        for (int y = bj - ring + 1; y <= bj + ring - 1; ++y) {
-          add_block(bi - ring, y);
-          add_block(bi + ring, y);
-        }
-      }
-    }
+    if (ring <= max_ring) ForRingBlocks(bi, bj, ring, add_block);
     std::sort(pool.begin() + static_cast<ptrdiff_t>(old_size), pool.end());
     std::inplace_merge(pool.begin() + static_cast<ptrdiff_t>(head),
                        pool.begin() + static_cast<ptrdiff_t>(old_size), pool.end());
