@@ -50,6 +50,25 @@ struct SkeletonGraph::Attachment {
   // Points strictly between the query point and `point` (a fallback walk),
   // in order from the query point, as a range of the scratch's via vector.
   uint32_t via_begin = 0, via_end = 0;
+
+  // The attachment at `entry` reached by the walk pts (from the query point
+  // to the entry's pixel), simplified to pts[keep]; its bends go to *via.
+  static Attachment FromWalk(const IndexEntry& entry, const std::vector<Vec2>& pts,
+                             const std::vector<uint32_t>& keep, std::vector<Vec2>* via) {
+    Attachment att;
+    att.ref = entry.ref;
+    att.pos = entry.pos;
+    att.point = pts.back();
+    att.via_begin = static_cast<uint32_t>(via->size());
+    Vec2 prev = pts.front();
+    for (uint32_t k : keep) {
+      att.dist += (pts[k] - prev).norm();
+      prev = pts[k];
+      if (k + 1 < pts.size()) via->push_back(pts[k]);
+    }
+    att.via_end = static_cast<uint32_t>(via->size());
+    return att;
+  }
 };
 
 struct SkeletonGraph::VirtualEdge {
@@ -508,19 +527,7 @@ bool SkeletonGraph::WalkToSkeleton(const Vec2& p, const CollisionChecker& checke
     if (entries_[k].i == fi && entries_[k].j == fj) entry = &entries_[k];
   }
   if (entry == nullptr) return true;  // Cannot happen: the bit came from an entry.
-  Attachment att;
-  att.ref = entry->ref;
-  att.pos = entry->pos;
-  att.point = pts.back();
-  att.via_begin = static_cast<uint32_t>(via->size());
-  Vec2 prev = p;
-  for (uint32_t k : keep) {
-    att.dist += (pts[k] - prev).norm();
-    prev = pts[k];
-    if (k + 1 < pts.size()) via->push_back(pts[k]);
-  }
-  att.via_end = static_cast<uint32_t>(via->size());
-  out->push_back(att);
+  out->push_back(Attachment::FromWalk(*entry, pts, keep, via));
   return true;
 }
 
