@@ -20,6 +20,28 @@ using planning_internal::kDj;
 using planning_internal::kInf;
 using planning_internal::SimplifyChain;
 
+namespace {
+
+// Calls visit(x, y) for each block of the square ring `ring` blocks away from
+// block (bi, bj) (ring 0: that block).
+template <typename Visit>
+void ForRingBlocks(int bi, int bj, int ring, Visit&& visit) {
+  if (ring == 0) {
+    visit(bi, bj);
+    return;
+  }
+  for (int x = bi - ring; x <= bi + ring; ++x) {
+    visit(x, bj - ring);
+    visit(x, bj + ring);
+  }
+  for (int y = bj - ring + 1; y <= bj + ring - 1; ++y) {
+    visit(bi - ring, y);
+    visit(bi + ring, y);
+  }
+}
+
+}  // namespace
+
 struct SkeletonGraph::Attachment {
   uint32_t ref = 0;  // Arc id or kLoneVertex | vertex.
   uint32_t pos = 0;  // Along the arc's chain.
@@ -28,6 +50,25 @@ struct SkeletonGraph::Attachment {
   // Points strictly between the query point and `point` (a fallback walk),
   // in order from the query point, as a range of the scratch's via vector.
   uint32_t via_begin = 0, via_end = 0;
+
+  // The attachment at `entry` reached by the walk pts (from the query point
+  // to the entry's pixel), simplified to pts[keep]; its bends go to *via.
+  static Attachment FromWalk(const IndexEntry& entry, const std::vector<Vec2>& pts,
+                             const std::vector<uint32_t>& keep, std::vector<Vec2>* via) {
+    Attachment att;
+    att.ref = entry.ref;
+    att.pos = entry.pos;
+    att.point = pts.back();
+    att.via_begin = static_cast<uint32_t>(via->size());
+    Vec2 prev = pts.front();
+    for (uint32_t k : keep) {
+      att.dist += (pts[k] - prev).norm();
+      prev = pts[k];
+      if (k + 1 < pts.size()) via->push_back(pts[k]);
+    }
+    att.via_end = static_cast<uint32_t>(via->size());
+    return att;
+  }
 };
 
 struct SkeletonGraph::VirtualEdge {
@@ -62,6 +103,225 @@ struct SkeletonGraph::QueryScratch {
     if (++gen == 0) {  // Wrapped: forget every old stamp.
       for (Node& x : nodes) x.stamp = x.closed = x.goal_mark = 0;
       gen = 1;
+    }
+  }
+
+  // The virtual edges from the start to the ends of its split arcs (or to its
+  // lone vertices).
+  void AddStartEdges(const SkeletonGraph& g) {
+    using VE = VirtualEdge;
+    for (uint32_t i = 0; i < start_att.size(); ++i) {
+      const Attachment& a = start_att[i];
+      if (a.ref & kLoneVertex) {
+        start_edges.push_back(VE{a.ref & ~kLoneVertex, a.dist, i, 0, VE::kLone});
+        continue;
+      }
+      const uint32_t n = g.ChainSize(a.ref);
+      const bool loop = g.arcs_[a.ref].from == g.arcs_[a.ref].to;
+      if (a.pos < n - 1 || loop) {
+        start_edges.push_back(VE{g.arcs_[a.ref].from, a.dist + g.PieceLength(a.ref, a.pos, 0), i, 0,
+                                 VE::kTowardFrom});
+      }
+      if (a.pos > 0) {
+        start_edges.push_back(VE{g.arcs_[a.ref].to, a.dist + g.PieceLength(a.ref, a.pos, n - 1), i,
+                                 0, VE::kTowardTo});
+      }
+    }
+  }
+
+  // The virtual edges from the ends of the goal's split arcs (or its lone
+  // vertices) to the goal, marking those vertices; and the direct edges from
+  // the start to the goal G along a shared arc.
+  void AddGoalEdges(const SkeletonGraph& g, uint32_t G) {
+    using VE = VirtualEdge;
+    for (uint32_t i = 0; i < goal_att.size(); ++i) {
+      const Attachment& a = goal_att[i];
+      if (a.ref & kLoneVertex) {
+        const uint32_t v = a.ref & ~kLoneVertex;
+        goal_edges.push_back(VE{v, a.dist, i, 0, VE::kLone});
+        nodes[v].goal_mark = gen;
+      } else {
+        const uint32_t n = g.ChainSize(a.ref);
+        const bool loop = g.arcs_[a.ref].from == g.arcs_[a.ref].to;
+        if (a.pos < n - 1 || loop) {
+          const uint32_t v = g.arcs_[a.ref].from;
+          goal_edges.push_back(
+              VE{v, a.dist + g.PieceLength(a.ref, 0, a.pos), i, 0, VE::kTowardFrom});
+          nodes[v].goal_mark = gen;
+        }
+        if (a.pos > 0) {
+          const uint32_t v = g.arcs_[a.ref].to;
+          goal_edges.push_back(
+              VE{v, a.dist + g.PieceLength(a.ref, n - 1, a.pos), i, 0, VE::kTowardTo});
+          nodes[v].goal_mark = gen;
+        }
+      }
+      // Start and goal on the same arc (or lone vertex): along it directly.
+      for (uint32_t j = 0; j < start_att.size(); ++j) {
+        const Attachment& s = start_att[j];
+        if (s.ref != a.ref) continue;
+        const double along = (a.ref & kLoneVertex) ? 0 : g.PieceLength(a.ref, s.pos, a.pos);
+        start_edges.push_back(VE{G, s.dist + along + a.dist, j, i, VE::kDirect});
+      }
+    }
+  }
+
+  // A* from S = |vertices| to G = S + 1 over the graph and the virtual edges;
+  // on success the route is filled.
+  PlanOutcome AStar(const SkeletonGraph& g, const Vec2& start, const Vec2& goal,
+                    const StopCondition& stop, uint64_t* expanded) {
+    using VE = VirtualEdge;
+    const uint32_t nv = static_cast<uint32_t>(g.vertices_.size());
+    const uint32_t S = nv, G = nv + 1;
+    // The Euclidean heuristic is consistent: every edge costs at least the
+    // straight distance between its ends.
+    auto h = [&](uint32_t v) {
+      return v < nv ? (g.vertices_[v] - goal).norm() : (v == G ? 0.0 : (start - goal).norm());
+    };
+    heap.clear();
+    auto relax = [&](uint32_t v, double d, uint32_t from, int32_t edge) {
+      Node& x = nodes[v];
+      if (x.stamp != gen) {
+        x.stamp = gen;
+        x.g = kInf;
+      }
+      if (x.closed == gen || d >= x.g) return;
+      x.g = d;
+      x.parent = from;
+      x.edge = edge;
+      heap.push_back({d + h(v), v});
+      std::push_heap(heap.begin(), heap.end(), std::greater<>());
+    };
+    relax(S, 0, S, 0);
+    while (!heap.empty()) {
+      const uint32_t u = heap.front().second;
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+      heap.pop_back();
+      if (nodes[u].closed == gen) continue;
+      nodes[u].closed = gen;
+      if ((++*expanded & 255) == 0 && stop.ShouldStop()) {
+        return stop.Check() == StopReason::kCancelled ? PlanOutcome::kCancelled
+                                                      : PlanOutcome::kDeadlineExceeded;
+      }
+      if (u == G) {
+        route.clear();
+        for (uint32_t v = G; v != S; v = nodes[v].parent) route.push_back({v, nodes[v].edge});
+        std::reverse(route.begin(), route.end());
+        return PlanOutcome::kOk;
+      }
+      const double gu = nodes[u].g;
+      if (u == S) {
+        for (uint32_t e = 0; e < start_edges.size(); ++e) {
+          const VE& ve = start_edges[e];
+          relax(ve.kind == VE::kDirect ? G : ve.vertex, ve.cost, S, -1 - static_cast<int32_t>(e));
+        }
+        continue;
+      }
+      for (uint32_t k = g.adj_start_[u]; k < g.adj_start_[u + 1]; ++k) {
+        const AdjEntry& e = g.adj_[k];
+        relax(e.other, gu + e.length, u, static_cast<int32_t>(e.arc));
+      }
+      if (nodes[u].goal_mark == gen) {
+        for (uint32_t e = 0; e < goal_edges.size(); ++e) {
+          const VE& ve = goal_edges[e];
+          if (ve.vertex == u) relax(G, gu + ve.cost, u, -1 - static_cast<int32_t>(e));
+        }
+      }
+    }
+    return PlanOutcome::kNoPath;
+  }
+
+  // Attaches start and goal to the skeleton and searches; kNoPath when either
+  // has no attachment.
+  PlanOutcome AttachAndSearch(const SkeletonGraph& g, const Vec2& start, const Vec2& goal,
+                              const CollisionChecker& checker, const StopCondition& stop,
+                              uint64_t* checks, uint64_t* expanded) {
+    const PlanOutcome stopped = stop.Check() == StopReason::kCancelled
+                                    ? PlanOutcome::kCancelled
+                                    : PlanOutcome::kDeadlineExceeded;
+    // Attachments of p: visible skeleton pixels; when none is found within
+    // kMaxMisses blocked candidates, the raster walk; when that fails too, the
+    // visible search without the cap.
+    constexpr int kMaxMisses = 256;
+    auto attach = [&](const Vec2& p, std::vector<Attachment>* att, std::vector<Vec2>* via,
+                      bool* walked) {
+      bool capped = false;
+      if (!g.FindAttachments(p, checker, stop, kMaxMisses, att, checks, &capped)) return false;
+      if (!att->empty()) return true;
+      *walked = true;
+      if (!g.WalkToSkeleton(p, checker, stop, att, via, checks)) return false;
+      if (!att->empty() || !capped) return true;
+      return g.FindAttachments(p, checker, stop, -1, att, checks, &capped);
+    };
+    start_via.clear();
+    goal_via.clear();
+    bool walked_start = false, walked_goal = false;
+    if (!attach(start, &start_att, &start_via, &walked_start) ||
+        !attach(goal, &goal_att, &goal_via, &walked_goal)) {
+      return stopped;
+    }
+    if (start_att.empty() || goal_att.empty()) return PlanOutcome::kNoPath;
+    PlanOutcome outcome = g.Search(start, goal, stop, this, expanded);
+    if (outcome != PlanOutcome::kNoPath || (walked_start && walked_goal)) return outcome;
+    // The visible pixels may all lie in other raster components (seen through
+    // gaps finer than a cell): walk the raster too and search again.
+    if (!walked_start && !g.WalkToSkeleton(start, checker, stop, &start_att, &start_via, checks)) {
+      return stopped;
+    }
+    if (!walked_goal && !g.WalkToSkeleton(goal, checker, stop, &goal_att, &goal_via, checks)) {
+      return stopped;
+    }
+    return g.Search(start, goal, stop, this, expanded);
+  }
+
+  // Appends the found route's geometry, from the start's attachment to the
+  // goal's, to *out.
+  void AppendRoute(const SkeletonGraph& g, const CollisionChecker& checker, Polyline* path,
+                   uint64_t* checks) const {
+    using VE = VirtualEdge;
+    Polyline& out = *path;
+    auto start_prefix = [&](const Attachment& a) {
+      out.insert(out.end(), start_via.begin() + a.via_begin, start_via.begin() + a.via_end);
+      out.push_back(a.point);
+    };
+    auto goal_suffix = [&](const Attachment& a) {
+      out.push_back(a.point);
+      for (uint32_t k = a.via_end; k > a.via_begin; --k) out.push_back(goal_via[k - 1]);
+    };
+    const uint32_t S = static_cast<uint32_t>(g.vertices_.size()), G = S + 1;
+    uint32_t at = S;
+    for (const auto& [v, edge] : route) {
+      if (at == S) {
+        const VE& ve = start_edges[-1 - edge];
+        const Attachment& a = start_att[ve.att];
+        start_prefix(a);
+        if (ve.kind == VE::kTowardFrom) {
+          g.AppendPiece(a.ref, a.pos, 0, checker, &out, checks);
+        } else if (ve.kind == VE::kTowardTo) {
+          g.AppendPiece(a.ref, a.pos, g.ChainSize(a.ref) - 1, checker, &out, checks);
+        } else if (ve.kind == VE::kDirect) {
+          const Attachment& b = goal_att[ve.att_goal];
+          if (!(a.ref & kLoneVertex)) g.AppendPiece(a.ref, a.pos, b.pos, checker, &out, checks);
+          goal_suffix(b);
+        }
+      } else if (v == G) {
+        const VE& ve = goal_edges[-1 - edge];
+        const Attachment& a = goal_att[ve.att];
+        if (ve.kind == VE::kTowardFrom) {
+          g.AppendPiece(a.ref, 0, a.pos, checker, &out, checks);
+        } else if (ve.kind == VE::kTowardTo) {
+          g.AppendPiece(a.ref, g.ChainSize(a.ref) - 1, a.pos, checker, &out, checks);
+        }
+        goal_suffix(a);
+      } else {
+        const Arc& arc = g.arcs_[edge];
+        if (arc.from == at) {
+          out.insert(out.end(), arc.polyline.begin() + 1, arc.polyline.end());
+        } else {
+          out.insert(out.end(), arc.polyline.rbegin() + 1, arc.polyline.rend());
+        }
+      }
+      at = v;
     }
   }
 };
@@ -164,20 +424,7 @@ bool SkeletonGraph::FindAttachments(const Vec2& p, const CollisionChecker& check
   uint64_t tested = 0;
   for (int ring = 0;; ++ring) {
     const size_t old_size = pool.size();
-    if (ring <= max_ring) {
-      if (ring == 0) {
-        add_block(bi, bj);
-      } else {
-        for (int x = bi - ring; x <= bi + ring; ++x) {
-          add_block(x, bj - ring);
-          add_block(x, bj + ring);
-        }
-        for (int y = bj - ring + 1; y <= bj + ring - 1; ++y) {
-          add_block(bi - ring, y);
-          add_block(bi + ring, y);
-        }
-      }
-    }
+    if (ring <= max_ring) ForRingBlocks(bi, bj, ring, add_block);
     std::sort(pool.begin() + static_cast<ptrdiff_t>(old_size), pool.end());
     std::inplace_merge(pool.begin() + static_cast<ptrdiff_t>(head),
                        pool.begin() + static_cast<ptrdiff_t>(old_size), pool.end());
@@ -280,19 +527,7 @@ bool SkeletonGraph::WalkToSkeleton(const Vec2& p, const CollisionChecker& checke
     if (entries_[k].i == fi && entries_[k].j == fj) entry = &entries_[k];
   }
   if (entry == nullptr) return true;  // Cannot happen: the bit came from an entry.
-  Attachment att;
-  att.ref = entry->ref;
-  att.pos = entry->pos;
-  att.point = pts.back();
-  att.via_begin = static_cast<uint32_t>(via->size());
-  Vec2 prev = p;
-  for (uint32_t k : keep) {
-    att.dist += (pts[k] - prev).norm();
-    prev = pts[k];
-    if (k + 1 < pts.size()) via->push_back(pts[k]);
-  }
-  att.via_end = static_cast<uint32_t>(via->size());
-  out->push_back(att);
+  out->push_back(Attachment::FromWalk(*entry, pts, keep, via));
   return true;
 }
 
@@ -300,121 +535,13 @@ PlanOutcome SkeletonGraph::Search(const Vec2& start, const Vec2& goal, const Sto
                                   QueryScratch* scp, uint64_t* expanded) const {
   QueryScratch& sc = *scp;
   const uint32_t nv = static_cast<uint32_t>(vertices_.size());
-  const uint32_t S = nv, G = nv + 1;
   sc.Prepare(nv + 2);
-  const uint32_t gen = sc.gen;
-
   // Virtual edges of the split arcs.
-  using VE = VirtualEdge;
   sc.start_edges.clear();
   sc.goal_edges.clear();
-  for (uint32_t i = 0; i < sc.start_att.size(); ++i) {
-    const Attachment& a = sc.start_att[i];
-    if (a.ref & kLoneVertex) {
-      sc.start_edges.push_back(VE{a.ref & ~kLoneVertex, a.dist, i, 0, VE::kLone});
-      continue;
-    }
-    const uint32_t n = ChainSize(a.ref);
-    const bool loop = arcs_[a.ref].from == arcs_[a.ref].to;
-    if (a.pos < n - 1 || loop) {
-      sc.start_edges.push_back(
-          VE{arcs_[a.ref].from, a.dist + PieceLength(a.ref, a.pos, 0), i, 0, VE::kTowardFrom});
-    }
-    if (a.pos > 0) {
-      sc.start_edges.push_back(
-          VE{arcs_[a.ref].to, a.dist + PieceLength(a.ref, a.pos, n - 1), i, 0, VE::kTowardTo});
-    }
-  }
-  for (uint32_t i = 0; i < sc.goal_att.size(); ++i) {
-    const Attachment& a = sc.goal_att[i];
-    if (a.ref & kLoneVertex) {
-      const uint32_t v = a.ref & ~kLoneVertex;
-      sc.goal_edges.push_back(VE{v, a.dist, i, 0, VE::kLone});
-      sc.nodes[v].goal_mark = gen;
-    } else {
-      const uint32_t n = ChainSize(a.ref);
-      const bool loop = arcs_[a.ref].from == arcs_[a.ref].to;
-      if (a.pos < n - 1 || loop) {
-        const uint32_t v = arcs_[a.ref].from;
-        sc.goal_edges.push_back(
-            VE{v, a.dist + PieceLength(a.ref, 0, a.pos), i, 0, VE::kTowardFrom});
-        sc.nodes[v].goal_mark = gen;
-      }
-      if (a.pos > 0) {
-        const uint32_t v = arcs_[a.ref].to;
-        sc.goal_edges.push_back(
-            VE{v, a.dist + PieceLength(a.ref, n - 1, a.pos), i, 0, VE::kTowardTo});
-        sc.nodes[v].goal_mark = gen;
-      }
-    }
-    // Start and goal on the same arc (or lone vertex): along it directly.
-    for (uint32_t j = 0; j < sc.start_att.size(); ++j) {
-      const Attachment& s = sc.start_att[j];
-      if (s.ref != a.ref) continue;
-      const double along = (a.ref & kLoneVertex) ? 0 : PieceLength(a.ref, s.pos, a.pos);
-      sc.start_edges.push_back(VE{G, s.dist + along + a.dist, j, i, VE::kDirect});
-    }
-  }
-
-  // A* with the Euclidean heuristic (consistent: every edge costs at least
-  // the straight distance between its ends).
-  auto h = [&](uint32_t v) {
-    return v < nv ? (vertices_[v] - goal).norm() : (v == G ? 0.0 : (start - goal).norm());
-  };
-  auto& heap = sc.heap;
-  heap.clear();
-  auto relax = [&](uint32_t v, double d, uint32_t from, int32_t edge) {
-    QueryScratch::Node& x = sc.nodes[v];
-    if (x.stamp != gen) {
-      x.stamp = gen;
-      x.g = kInf;
-    }
-    if (x.closed == gen || d >= x.g) return;
-    x.g = d;
-    x.parent = from;
-    x.edge = edge;
-    heap.push_back({d + h(v), v});
-    std::push_heap(heap.begin(), heap.end(), std::greater<>());
-  };
-  relax(S, 0, S, 0);
-  while (!heap.empty()) {
-    const uint32_t u = heap.front().second;
-    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
-    heap.pop_back();
-    if (sc.nodes[u].closed == gen) continue;
-    sc.nodes[u].closed = gen;
-    if ((++*expanded & 255) == 0 && stop.ShouldStop()) {
-      return stop.Check() == StopReason::kCancelled ? PlanOutcome::kCancelled
-                                                    : PlanOutcome::kDeadlineExceeded;
-    }
-    if (u == G) {
-      sc.route.clear();
-      for (uint32_t v = G; v != S; v = sc.nodes[v].parent) {
-        sc.route.push_back({v, sc.nodes[v].edge});
-      }
-      std::reverse(sc.route.begin(), sc.route.end());
-      return PlanOutcome::kOk;
-    }
-    const double gu = sc.nodes[u].g;
-    if (u == S) {
-      for (uint32_t e = 0; e < sc.start_edges.size(); ++e) {
-        const VE& ve = sc.start_edges[e];
-        relax(ve.kind == VE::kDirect ? G : ve.vertex, ve.cost, S, -1 - static_cast<int32_t>(e));
-      }
-      continue;
-    }
-    for (uint32_t k = adj_start_[u]; k < adj_start_[u + 1]; ++k) {
-      const AdjEntry& e = adj_[k];
-      relax(e.other, gu + e.length, u, static_cast<int32_t>(e.arc));
-    }
-    if (sc.nodes[u].goal_mark == gen) {
-      for (uint32_t e = 0; e < sc.goal_edges.size(); ++e) {
-        const VE& ve = sc.goal_edges[e];
-        if (ve.vertex == u) relax(G, gu + ve.cost, u, -1 - static_cast<int32_t>(e));
-      }
-    }
-  }
-  return PlanOutcome::kNoPath;
+  sc.AddStartEdges(*this);
+  sc.AddGoalEdges(*this, nv + 1);
+  return sc.AStar(*this, start, goal, stop, expanded);
 }
 
 PlanOutcome SkeletonGraph::ShortestPath(const Vec2& start, const Vec2& goal,
@@ -430,49 +557,8 @@ PlanOutcome SkeletonGraph::ShortestPath(const Vec2& start, const Vec2& goal,
   }
   static thread_local QueryScratch sc;
   uint64_t checks = 0, expanded = 0;
-  const PlanOutcome stopped = stop.Check() == StopReason::kCancelled
-                                  ? PlanOutcome::kCancelled
-                                  : PlanOutcome::kDeadlineExceeded;
-  PlanOutcome outcome = PlanOutcome::kNoPath;
-  // Attachments of p: visible skeleton pixels; when none is found within
-  // kMaxMisses blocked candidates, the raster walk; when that fails too, the
-  // visible search without the cap.
-  constexpr int kMaxMisses = 256;
-  auto attach = [&](const Vec2& p, std::vector<Attachment>* att, std::vector<Vec2>* via,
-                    bool* walked) {
-    bool capped = false;
-    if (!FindAttachments(p, checker, stop, kMaxMisses, att, &checks, &capped)) return false;
-    if (!att->empty()) return true;
-    *walked = true;
-    if (!WalkToSkeleton(p, checker, stop, att, via, &checks)) return false;
-    if (!att->empty() || !capped) return true;
-    return FindAttachments(p, checker, stop, -1, att, &checks, &capped);
-  };
-  [&] {
-    sc.start_via.clear();
-    sc.goal_via.clear();
-    bool walked_start = false, walked_goal = false;
-    if (!attach(start, &sc.start_att, &sc.start_via, &walked_start) ||
-        !attach(goal, &sc.goal_att, &sc.goal_via, &walked_goal)) {
-      outcome = stopped;
-      return;
-    }
-    if (sc.start_att.empty() || sc.goal_att.empty()) return;  // kNoPath.
-    outcome = Search(start, goal, stop, &sc, &expanded);
-    if (outcome != PlanOutcome::kNoPath || (walked_start && walked_goal)) return;
-    // The visible pixels may all lie in other raster components (seen through
-    // gaps finer than a cell): walk the raster too and search again.
-    if (!walked_start &&
-        !WalkToSkeleton(start, checker, stop, &sc.start_att, &sc.start_via, &checks)) {
-      outcome = stopped;
-      return;
-    }
-    if (!walked_goal && !WalkToSkeleton(goal, checker, stop, &sc.goal_att, &sc.goal_via, &checks)) {
-      outcome = stopped;
-      return;
-    }
-    outcome = Search(start, goal, stop, &sc, &expanded);
-  }();
+  const PlanOutcome outcome =
+      sc.AttachAndSearch(*this, start, goal, checker, stop, &checks, &expanded);
   ctr->expanded_nodes += expanded;
   if (outcome != PlanOutcome::kOk) {
     ctr->collision_checks += checks;
@@ -482,54 +568,10 @@ PlanOutcome SkeletonGraph::ShortestPath(const Vec2& start, const Vec2& goal,
     }
     return outcome;
   }
-
   // The route's geometry.
-  using VE = VirtualEdge;
   Polyline& out = *path;
   out.push_back(start);
-  auto start_prefix = [&](const Attachment& a) {
-    out.insert(out.end(), sc.start_via.begin() + a.via_begin, sc.start_via.begin() + a.via_end);
-    out.push_back(a.point);
-  };
-  auto goal_suffix = [&](const Attachment& a) {
-    out.push_back(a.point);
-    for (uint32_t k = a.via_end; k > a.via_begin; --k) out.push_back(sc.goal_via[k - 1]);
-  };
-  const uint32_t S = static_cast<uint32_t>(vertices_.size()), G = S + 1;
-  uint32_t at = S;
-  for (const auto& [v, edge] : sc.route) {
-    if (at == S) {
-      const VE& ve = sc.start_edges[-1 - edge];
-      const Attachment& a = sc.start_att[ve.att];
-      start_prefix(a);
-      if (ve.kind == VE::kTowardFrom) {
-        AppendPiece(a.ref, a.pos, 0, checker, &out, &checks);
-      } else if (ve.kind == VE::kTowardTo) {
-        AppendPiece(a.ref, a.pos, ChainSize(a.ref) - 1, checker, &out, &checks);
-      } else if (ve.kind == VE::kDirect) {
-        const Attachment& b = sc.goal_att[ve.att_goal];
-        if (!(a.ref & kLoneVertex)) AppendPiece(a.ref, a.pos, b.pos, checker, &out, &checks);
-        goal_suffix(b);
-      }
-    } else if (v == G) {
-      const VE& ve = sc.goal_edges[-1 - edge];
-      const Attachment& a = sc.goal_att[ve.att];
-      if (ve.kind == VE::kTowardFrom) {
-        AppendPiece(a.ref, 0, a.pos, checker, &out, &checks);
-      } else if (ve.kind == VE::kTowardTo) {
-        AppendPiece(a.ref, ChainSize(a.ref) - 1, a.pos, checker, &out, &checks);
-      }
-      goal_suffix(a);
-    } else {
-      const Arc& arc = arcs_[edge];
-      if (arc.from == at) {
-        out.insert(out.end(), arc.polyline.begin() + 1, arc.polyline.end());
-      } else {
-        out.insert(out.end(), arc.polyline.rbegin() + 1, arc.polyline.rend());
-      }
-    }
-    at = v;
-  }
+  sc.AppendRoute(*this, checker, &out, &checks);
   out.push_back(goal);
   out.erase(std::unique(out.begin(), out.end()), out.end());
   if (out.size() == 1) out.push_back(goal);

@@ -128,6 +128,81 @@ void RectNodes(const RectWorld& world, std::vector<Vec2>* nodes, std::vector<uin
   }
 }
 
+// The grid nodes' tangent quadrants and the lists GridPairs enumerates
+// candidates from. Nodes are in row-major order (y, then x). Per family
+// (k & 1): node ids and row offsets; all nodes: row offsets; columns: ids
+// sorted by (x, y).
+struct GridIndex {
+  std::vector<int> kind;
+  std::vector<uint32_t> fam[2];
+  std::vector<uint32_t> fam_row[2];
+  std::vector<uint32_t> row_start, col_start;
+  std::vector<uint32_t> col, col_pos;
+};
+
+GridIndex IndexGrid(const planning_internal::PaddedGrid& grid,
+                    const std::vector<std::pair<int, int>>& lattice,
+                    const std::vector<uint8_t>& quads) {
+  const uint32_t n = static_cast<uint32_t>(lattice.size());
+  const int rows = grid.height() + 1, cols = grid.width() + 1;
+  GridIndex idx;
+  std::vector<int>& kind = idx.kind;
+  kind.resize(n);
+  for (uint32_t v = 0; v < n; ++v) kind[v] = __builtin_ctz(quads[v]);
+  auto& fam = idx.fam;
+  auto& fam_row = idx.fam_row;
+  std::vector<uint32_t>& row_start = idx.row_start;
+  row_start.assign(rows + 1, 0);
+  for (int f = 0; f < 2; ++f) fam_row[f].assign(rows + 1, 0);
+  std::vector<uint32_t>& col_start = idx.col_start;
+  col_start.assign(cols + 1, 0);
+  for (uint32_t v = 0; v < n; ++v) {
+    const int f = kind[v] & 1;
+    fam[f].push_back(v);
+    ++fam_row[f][lattice[v].second + 1];
+    ++row_start[lattice[v].second + 1];
+    ++col_start[lattice[v].first + 1];
+  }
+  for (int y = 0; y < rows; ++y) {
+    row_start[y + 1] += row_start[y];
+    for (int f = 0; f < 2; ++f) fam_row[f][y + 1] += fam_row[f][y];
+  }
+  for (int x = 0; x < cols; ++x) col_start[x + 1] += col_start[x];
+  idx.col.resize(n);
+  idx.col_pos.resize(n);
+  std::vector<uint32_t> fill(col_start.begin(), col_start.end() - 1);
+  for (uint32_t v = 0; v < n; ++v) {
+    const uint32_t at = fill[lattice[v].first]++;
+    idx.col[at] = v;
+    idx.col_pos[v] = at;
+  }
+  return idx;
+}
+
+// The cells that most recently blocked a candidate, most recent first (a
+// cell that blocked one candidate often blocks the next).
+struct RecentBlockers {
+  static constexpr int kMax = 4;
+  std::pair<int, int> cells[kMax];
+  int size = 0;
+
+  // True when one of them blocks the open segment; that one moves to the front.
+  bool Block(int xa, int ya, int xb, int yb) {
+    for (int k = 0; k < size; ++k) {
+      if (planning_internal::SegmentCrossesCell(xa, ya, xb, yb, cells[k].first, cells[k].second)) {
+        std::rotate(cells, cells + k, cells + k + 1);  // Move to front.
+        return true;
+      }
+    }
+    return false;
+  }
+  void Add(std::pair<int, int> cell) {
+    size = std::min(size + 1, kMax);
+    std::rotate(cells, cells + size - 1, cells + size);
+    cells[0] = cell;
+  }
+};
+
 // The visible, tangent pairs of grid nodes. Each grid node has exactly one
 // tangent quadrant k, and planning_internal::Taut allows a pair (a below b, or left of
 // it in the same row) only in these cases (u = b - a):
@@ -144,59 +219,25 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
                        const std::vector<uint8_t>& quads, const StopCondition& stop,
                        AddPair&& add_pair) {
   const uint32_t n = static_cast<uint32_t>(lattice.size());
-  const int rows = grid.height() + 1, cols = grid.width() + 1;
-  std::vector<int> kind(n);
-  for (uint32_t v = 0; v < n; ++v) kind[v] = __builtin_ctz(quads[v]);
-  // Nodes are in row-major order (y, then x). Per family (k & 1): node ids
-  // and row offsets; all nodes: row offsets; columns: ids sorted by (x, y).
-  std::vector<uint32_t> fam[2];
-  std::vector<uint32_t> fam_row[2];
-  std::vector<uint32_t> row_start(rows + 1, 0);
-  for (int f = 0; f < 2; ++f) fam_row[f].assign(rows + 1, 0);
-  std::vector<uint32_t> col_start(cols + 1, 0);
-  for (uint32_t v = 0; v < n; ++v) {
-    const int f = kind[v] & 1;
-    fam[f].push_back(v);
-    ++fam_row[f][lattice[v].second + 1];
-    ++row_start[lattice[v].second + 1];
-    ++col_start[lattice[v].first + 1];
-  }
-  for (int y = 0; y < rows; ++y) {
-    row_start[y + 1] += row_start[y];
-    for (int f = 0; f < 2; ++f) fam_row[f][y + 1] += fam_row[f][y];
-  }
-  for (int x = 0; x < cols; ++x) col_start[x + 1] += col_start[x];
-  std::vector<uint32_t> col(n), col_pos(n);
-  {
-    std::vector<uint32_t> fill(col_start.begin(), col_start.end() - 1);
-    for (uint32_t v = 0; v < n; ++v) {
-      const uint32_t at = fill[lattice[v].first]++;
-      col[at] = v;
-      col_pos[v] = at;
-    }
-  }
+  const int rows = grid.height() + 1;
+  const GridIndex idx = IndexGrid(grid, lattice, quads);
+  const std::vector<int>& kind = idx.kind;
+  const auto& fam = idx.fam;
+  const auto& fam_row = idx.fam_row;
+  const std::vector<uint32_t>& row_start = idx.row_start;
+  const std::vector<uint32_t>& col_start = idx.col_start;
+  const std::vector<uint32_t>& col = idx.col;
+  const std::vector<uint32_t>& col_pos = idx.col_pos;
 
-  constexpr int kBlockers = 4;
-  std::pair<int, int> blockers[kBlockers];
-  int num_blockers = 0;
+  RecentBlockers blockers;
   int xa = 0, ya = 0;
   uint32_t a = 0;
   auto try_pair = [&](uint32_t b) -> absl::Status {
     const auto [xb, yb] = lattice[b];
-    for (int k = 0; k < num_blockers; ++k) {
-      if (planning_internal::SegmentCrossesCell(xa, ya, xb, yb, blockers[k].first,
-                                                blockers[k].second)) {
-        std::rotate(blockers, blockers + k, blockers + k + 1);  // Move to front.
-        return absl::OkStatus();
-      }
-    }
+    if (blockers.Block(xa, ya, xb, yb)) return absl::OkStatus();
     std::pair<int, int> blocker{std::numeric_limits<int>::min(), 0};
     if (grid.OpenSegmentFree(xa, ya, xb, yb, &blocker)) return add_pair(a, b);
-    if (blocker.first != std::numeric_limits<int>::min()) {
-      num_blockers = std::min(num_blockers + 1, kBlockers);
-      std::rotate(blockers, blockers + num_blockers - 1, blockers + num_blockers);
-      blockers[0] = blocker;
-    }
+    if (blocker.first != std::numeric_limits<int>::min()) blockers.Add(blocker);
     return absl::OkStatus();
   };
 
@@ -206,7 +247,7 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
     ya = lattice[a].second;
     const int ka = kind[a];
     const int f = ka & 1;
-    num_blockers = 0;
+    blockers.size = 0;
     // Diagonal pairs: rows above, left of a (family 0) or right of it (family 1).
     const std::vector<uint32_t>& ids = fam[f];
     for (int y = ya + 1; y < rows; ++y) {
@@ -226,7 +267,7 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
     }
     // The same row, to the right.
     if (ka == 0 || ka == 3) {
-      num_blockers = 0;
+      blockers.size = 0;
       for (uint32_t b = a + 1; b < row_start[ya + 1]; ++b) {
         if (kind[b] != 1 && kind[b] != 2) continue;
         if (absl::Status s = try_pair(b); !s.ok()) return s;
@@ -234,7 +275,7 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
     }
     // The same column, above.
     if (ka == 0 || ka == 1) {
-      num_blockers = 0;
+      blockers.size = 0;
       for (uint32_t k = col_pos[a] + 1; k < col_start[xa + 1]; ++k) {
         const uint32_t b = col[k];
         if (kind[b] != 2 && kind[b] != 3) continue;
@@ -401,6 +442,34 @@ SearchScratch& ThreadScratch() {
 
 constexpr uint32_t kPollEvery = 256;
 
+// The start's edges, unchecked, into the heap: to every node, tangent at the
+// node's end (a node on the start itself needs neither tangency nor a test).
+void SeedStartEdges(const std::vector<Vec2>& nodes, const std::vector<uint8_t>& quadrants,
+                    const Vec2& start, const Vec2& goal, SearchScratch* s) {
+  const uint32_t n = static_cast<uint32_t>(nodes.size());
+  for (uint32_t q = 0; q < n; ++q) {
+    const Vec2 d = start - nodes[q];
+    const bool on_start = d.x() == 0 && d.y() == 0;
+    if (!on_start && !Taut(quadrants[q], d)) continue;
+    const double g = on_start ? 0.0 : d.norm();
+    const double h = (nodes[q] - goal).norm();
+    s->heap.push_back({g + h, g, q, kNone, !on_start});  // Heapified below, in O(n).
+  }
+  std::make_heap(s->heap.begin(), s->heap.end(), std::greater<SearchScratch::Item>());
+}
+
+// The path from the closed goal node back to the start, reversed;
+// coincident points (start or goal on a node) collapse.
+void TracePath(const std::vector<Vec2>& nodes, const SearchScratch& s, uint32_t goal_id,
+               const Vec2& start, const Vec2& goal, Polyline* path) {
+  Polyline rev{goal};
+  for (uint32_t v = s.parent[goal_id]; v != kNone; v = s.parent[v]) {
+    if (nodes[v] != rev.back()) rev.push_back(nodes[v]);
+  }
+  if (start != rev.back()) rev.push_back(start);
+  path->assign(rev.rbegin(), rev.rend());
+}
+
 }  // namespace
 
 PlanOutcome VisibilityGraph::ShortestPath(const Vec2& start, const Vec2& goal,
@@ -429,16 +498,7 @@ PlanOutcome VisibilityGraph::ShortestPath(const Vec2& start, const Vec2& goal,
   auto h = [&](uint32_t v) { return (nodes_[v] - goal).norm(); };
   auto pos = [&](uint32_t v) -> const Vec2& { return v == goal_id ? goal : nodes_[v]; };
 
-  // The start's edges: to every node, tangent at the node's end (a node on
-  // the start itself needs neither tangency nor a test).
-  for (uint32_t q = 0; q < n; ++q) {
-    const Vec2 d = start - nodes_[q];
-    const bool on_start = d.x() == 0 && d.y() == 0;
-    if (!on_start && !Taut(quadrants_[q], d)) continue;
-    const double g = on_start ? 0.0 : d.norm();
-    s.heap.push_back({g + h(q), g, q, kNone, !on_start});  // Heapified below, in O(n).
-  }
-  std::make_heap(s.heap.begin(), s.heap.end(), std::greater<SearchScratch::Item>());
+  SeedStartEdges(nodes_, quadrants_, start, goal, &s);
 
   // A* (the Euclidean heuristic is consistent, so a node's first checked pop
   // is its shortest distance).
@@ -480,13 +540,7 @@ PlanOutcome VisibilityGraph::ShortestPath(const Vec2& start, const Vec2& goal,
   }
   if (!found) return finish(PlanOutcome::kNoPath);
 
-  // Goal back to start; coincident points (start or goal on a node) collapse.
-  Polyline rev{goal};
-  for (uint32_t v = s.parent[goal_id]; v != kNone; v = s.parent[v]) {
-    if (nodes_[v] != rev.back()) rev.push_back(nodes_[v]);
-  }
-  if (start != rev.back()) rev.push_back(start);
-  path->assign(rev.rbegin(), rev.rend());
+  TracePath(nodes_, s, goal_id, start, goal, path);
   return finish(PlanOutcome::kOk);
 }
 
