@@ -10,6 +10,7 @@
 #include "core/planning/planner.h"
 #include "google/protobuf/arena.h"
 #include "grpcpp/support/message_allocator.h"
+#include "server/map_updates.h"
 #include "server/plan_orders.h"
 #include "server/planner_call.h"
 #include "server/render_handler.h"
