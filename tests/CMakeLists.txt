@@ -35,7 +35,7 @@ endfunction()
 # The server's and core's concurrency tests: what CI runs under TSan
 # (`cmake --build --preset tsan --target dpnav_tsan_tests`, `ctest -L tsan`).
 set(DPNAV_TSAN_TESTS prepared_map_concurrency_test worker_pool_test server_rpc_test
-    server_lifecycle_test)
+    server_lifecycle_test server_live_maps_test)
 add_custom_target(dpnav_tsan_tests)
 
 # TSan builds: make Debian's uninstrumented absl::Mutex & co. visible to TSan
