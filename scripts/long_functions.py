@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Lists C++ source files and functions longer than a limit.
 
-Usage: scripts/long_functions.py [--file-lines N] [--function-lines N] DIR...
+Usage: scripts/long_functions.py [--file-lines N] [--function-lines N] [--check] DIR...
+
+With --check it exits 1 when anything is over a limit (CI and the ctest
+`source_sizes` run it that way, so a long unit is cut when it is written).
 
 A brace-matching scan, not a parser: comments, string and character literals
 are blanked out, then every '{' whose preceding text (back to the last ';',
@@ -104,6 +107,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--file-lines", type=int, default=600)
     ap.add_argument("--function-lines", type=int, default=80)
+    ap.add_argument("--check", action="store_true", help="exit 1 when anything is over a limit")
     ap.add_argument("dirs", nargs="+")
     args = ap.parse_args()
     files = []
@@ -111,17 +115,20 @@ def main():
         for root, _, names in os.walk(d):
             files += [os.path.join(root, f) for f in names if f.endswith((".cc", ".h"))]
     files.sort()
+    over = 0
     print(f"Files over {args.file_lines} lines:")
     for f in files:
         lines = sum(1 for _ in open(f, encoding="utf-8", errors="replace"))
         if lines > args.file_lines:
             print(f"  {lines:5d}  {f}")
+            over += 1
     print(f"Functions over {args.function_lines} lines:")
     for f in files:
         for name, first, length in functions(f):
             if length > args.function_lines:
                 print(f"  {length:5d}  {f}:{first}  {name}")
-    return 0
+                over += 1
+    return 1 if args.check and over else 0
 
 
 if __name__ == "__main__":

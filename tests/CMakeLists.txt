@@ -114,6 +114,11 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME source_include_walls
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_includes.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(source_include_walls PROPERTIES TIMEOUT 60 LABELS source)
+# No source file over 600 lines and no function over 80 (scripts/long_functions.py).
+add_test(NAME source_sizes
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/long_functions.py --check
+          ${PROJECT_SOURCE_DIR}/core ${PROJECT_SOURCE_DIR}/server ${PROJECT_SOURCE_DIR}/client)
+set_tests_properties(source_sizes PROPERTIES TIMEOUT 60 LABELS source)
 # Every C++ file as clang-format-14 makes it (scripts/check-format.sh).
 find_program(DPNAV_CLANG_FORMAT clang-format-14)
 if(DPNAV_CLANG_FORMAT)
