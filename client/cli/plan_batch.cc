@@ -2,19 +2,16 @@
 // The output is a contract other tools rely on (README "Batch CLI"):
 //   stdout: one JSON object per scenario line, in order;
 //   stderr: one JSON line about the prepared map (and one-line errors).
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
-#include "absl/strings/strip.h"
 #include "absl/time/clock.h"
 #include "client/cli/args.h"
+#include "client/cli/box_flag.h"
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli/map_loading.h"
@@ -56,22 +53,6 @@ void PrintUsage(std::FILE* out) {
                "(with --block/--clear: prepare_ms is the base's, update_ms the edit's).\n"
                "exit: 0 when it ran (even if queries failed), 1 bad input, 2 bad flags.\n",
                FlagHelp(Specs()).c_str());
-}
-
-// "X0,Y0,X1,Y1" with X0 < X1, Y0 < Y1.
-absl::StatusOr<Box> ParseBox(absl::string_view flag, absl::string_view text) {
-  std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
-  double v[4] = {0, 0, 0, 0};
-  bool ok = parts.size() == 4;
-  for (size_t k = 0; ok && k < 4; ++k) {
-    ok = absl::SimpleAtod(absl::StripAsciiWhitespace(parts[k]), &v[k]) && std::isfinite(v[k]);
-  }
-  if (!ok || !(v[0] < v[2]) || !(v[1] < v[3])) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--", flag, " wants X0,Y0,X1,Y1 (four finite numbers, X0 < X1, Y0 < Y1), got '", text,
-        "'"));
-  }
-  return Box{Vec2(v[0], v[1]), Vec2(v[2], v[3])};
 }
 
 // Builds the corner graph `planner` uses, as the server does at registration.
@@ -120,12 +101,12 @@ absl::Status CheckDpFlags(const ParsedFlags& flags, BatchSettings* s) {
 
 absl::Status ParseEditFlags(const ParsedFlags& flags, BatchSettings* s) {
   for (const std::string& b : flags.GetAll("block")) {
-    auto box = ParseBox("block", b);
+    auto box = ParseBoxFlag("block", b);
     if (!box.ok()) return box.status();
     s->edit.block.push_back(*box);
   }
   for (const std::string& c : flags.GetAll("clear")) {
-    auto box = ParseBox("clear", c);
+    auto box = ParseBoxFlag("clear", c);
     if (!box.ok()) return box.status();
     s->edit.clear.push_back(*box);
   }

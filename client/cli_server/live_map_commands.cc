@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "client/cli/box_flag.h"
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "nlohmann/json.hpp"
@@ -66,25 +67,21 @@ absl::StatusOr<std::vector<v1::Point>> ReadPathFile(const std::string& path) {
 
 }  // namespace
 
-absl::StatusOr<v1::Rectangle> ParseBoxFlag(absl::string_view flag, absl::string_view text) {
-  std::vector<absl::string_view> parts = absl::StrSplit(text, ',');
-  double v[4] = {0, 0, 0, 0};
-  bool ok = parts.size() == 4;
-  for (size_t k = 0; ok && k < 4; ++k) {
-    ok = absl::SimpleAtod(absl::StripAsciiWhitespace(parts[k]), &v[k]) && std::isfinite(v[k]);
-  }
-  if (!ok || !(v[0] < v[2]) || !(v[1] < v[3])) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "--", flag, " wants X0,Y0,X1,Y1 (four finite numbers, X0 < X1, Y0 < Y1), got '", text,
-        "'"));
-  }
+namespace {
+
+// A --block/--clear box as the proto's rectangle.
+absl::StatusOr<v1::Rectangle> ParseBoxRectangle(absl::string_view flag, absl::string_view text) {
+  auto box = ParseBoxFlag(flag, text);
+  if (!box.ok()) return box.status();
   v1::Rectangle r;
-  r.set_min_x(v[0]);
-  r.set_min_y(v[1]);
-  r.set_max_x(v[2]);
-  r.set_max_y(v[3]);
+  r.set_min_x(box->min.x());
+  r.set_min_y(box->min.y());
+  r.set_max_x(box->max.x());
+  r.set_max_y(box->max.y());
   return r;
 }
+
+}  // namespace
 
 std::vector<FlagSpec> UpdateFlagSpecs() {
   return {{"map", "ID", "the map (or version) to change"},
@@ -112,12 +109,12 @@ int RunUpdate(Client& client, const ParsedFlags& flags, const std::vector<std::s
   v1::UpdateMapRequest request;
   request.set_map_id(*map);
   for (const std::string& b : flags.GetAll("block")) {
-    auto box = ParseBoxFlag("block", b);
+    auto box = ParseBoxRectangle("block", b);
     if (!box.ok()) return PrintError(label, box.status().message(), kExitUsage);
     *request.add_block() = *box;
   }
   for (const std::string& c : flags.GetAll("clear")) {
-    auto box = ParseBoxFlag("clear", c);
+    auto box = ParseBoxRectangle("clear", c);
     if (!box.ok()) return PrintError(label, box.status().message(), kExitUsage);
     *request.add_clear() = *box;
   }

@@ -35,10 +35,6 @@ int RunUpdate(Client& client, const ParsedFlags& flags, const std::vector<std::s
 int RunWatch(Client& client, const ParsedFlags& flags, const std::vector<std::string>& args);
 int RunValidate(Client& client, const ParsedFlags& flags, const std::vector<std::string>& args);
 
-// "X0,Y0,X1,Y1" (four finite numbers, X0 < X1, Y0 < Y1); INVALID_ARGUMENT
-// naming `--flag` otherwise.
-absl::StatusOr<v1::Rectangle> ParseBoxFlag(absl::string_view flag, absl::string_view text);
-
 }  // namespace dpnav::cli
 
 #endif  // DPNAV_CLIENT_CLI_SERVER_LIVE_MAP_COMMANDS_H_
