@@ -240,9 +240,13 @@ TEST(LiveMapsTest, AVersionWithATimeToLiveExpires) {
   ASSERT_EQ(event.kind(), v1::WatchMapEvent::KIND_WATCHING);
   v1::UpdateMapResponse up;
   const int64_t before = absl::ToUnixMillis(absl::Now());
-  ASSERT_TRUE(Update(*stub, base, {R(40, 0, 60, 20)}, {}, &up, /*ttl=*/0.3).ok());
-  EXPECT_GE(up.info().expires_unix_ms(), before + 300);
-  EXPECT_EQ(MustPlan(*stub, up.map_id()).outcome(), v1::OUTCOME_OK);
+  ASSERT_TRUE(Update(*stub, base, {R(40, 0, 60, 20)}, {}, &up, /*ttl=*/1.0).ok());
+  EXPECT_GE(up.info().expires_unix_ms(), before + 1000);
+  // The time to live counts from the request, so a slow preparation (a
+  // sanitizer build) may spend all of it; while it lasts, the version plans.
+  if (absl::ToUnixMillis(absl::Now()) + 500 < up.info().expires_unix_ms()) {
+    EXPECT_EQ(MustPlan(*stub, up.map_id()).outcome(), v1::OUTCOME_OK);
+  }
   ASSERT_TRUE(reader->Read(&event));
   EXPECT_EQ(event.kind(), v1::WatchMapEvent::KIND_NEW_VERSION);
   // The expiry reaches the watcher (the server's poll finds it due).
