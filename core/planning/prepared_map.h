@@ -17,6 +17,7 @@
 #include "absl/synchronization/mutex.h"
 #include "core/planning/collision.h"
 #include "core/planning/map.h"
+#include "core/planning/map_edit.h"
 #include "core/planning/raster.h"
 #include "core/planning/skeleton_graph.h"
 #include "core/planning/stop_condition.h"
@@ -66,6 +67,16 @@ class PreparedMap {
   static absl::StatusOr<std::shared_ptr<const PreparedMap>> Create(const Map& map,
                                                                    const PrepareOptions& options,
                                                                    const StopCondition& stop = {});
+
+  // A live map's new version: `edited` is the map `parent` was prepared from
+  // with `edit` applied (ApplyMapEdit), prepared with parent's options. The
+  // same result as Create(edited, parent.options()) followed by
+  // visibility(), except that when the parent's corner graph is built the
+  // version's is derived from it (core/planning/internal/visibility_update.h)
+  // instead of built from scratch (prepared_map_update.cc).
+  static absl::StatusOr<std::shared_ptr<const PreparedMap>> CreateVersion(
+      const PreparedMap& parent, const Map& edited, const MapEdit& edit,
+      const StopCondition& stop = {});
 
   // Inflated by the robot radius (a grid with r > 0 becomes a RectWorld).
   const Map& map() const { return map_; }

@@ -369,6 +369,23 @@ absl::StatusOr<VisibilityGraph> VisibilityGraph::Build(const Map& map,
   return g;
 }
 
+VisibilityGraph VisibilityGraph::FromParts(std::vector<Vec2> nodes, std::vector<uint8_t> quadrants,
+                                           std::vector<uint32_t> edge_start,
+                                           std::vector<uint32_t> edge_to) {
+  VisibilityGraph g;
+  g.nodes_ = std::move(nodes);
+  g.quadrants_ = std::move(quadrants);
+  g.edge_start_ = std::move(edge_start);
+  g.edge_to_ = std::move(edge_to);
+  g.edge_len_.resize(g.edge_to_.size());
+  for (size_t v = 0; v + 1 < g.edge_start_.size(); ++v) {
+    for (uint32_t e = g.edge_start_[v]; e < g.edge_start_[v + 1]; ++e) {
+      g.edge_len_[e] = (g.nodes_[g.edge_to_[e]] - g.nodes_[v]).norm();
+    }
+  }
+  return g;
+}
+
 size_t VisibilityGraph::num_edges() const { return edge_to_.size() / 2; }
 
 size_t VisibilityGraph::BytesHeld() const {

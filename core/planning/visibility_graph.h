@@ -52,6 +52,12 @@ class VisibilityGraph {
   const std::vector<double>& edge_len() const { return edge_len_; }
   size_t BytesHeld() const;
 
+  // A graph from its parts (for the incremental update of a live map's
+  // version, core/planning/internal/visibility_update.h): adjacency lists as
+  // CSR, both directions of every edge, lengths recomputed here.
+  static VisibilityGraph FromParts(std::vector<Vec2> nodes, std::vector<uint8_t> quadrants,
+                                   std::vector<uint32_t> edge_start, std::vector<uint32_t> edge_to);
+
  private:
   std::vector<Vec2> nodes_;
   // Per node, its tangent quadrants (see core/internal/visibility_tangent.h).
