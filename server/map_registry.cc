@@ -209,7 +209,15 @@ absl::StatusOr<MapRegistry::Registration> MapRegistry::Update(absl::string_view 
   if (ttl > absl::ZeroDuration()) {
     version.expires_unix_ms = std::max<int64_t>(1, absl::ToUnixMillis(Now() + ttl));
   }
-  auto registered = RegisterVersion(map, version);
+  // The parent's preparation at the map's radius, when cached: the version
+  // is derived from it.
+  std::shared_ptr<const PreparedMap> parent_prepared;
+  {
+    absl::MutexLock lock(&mu_);
+    auto it = parent->slots.find(RadiusKey(parent->options.robot_radius));
+    if (it != parent->slots.end()) parent_prepared = it->second.prepared;
+  }
+  auto registered = RegisterVersion(map, version, std::move(parent_prepared));
   if (registered.ok() && !registered->already_registered) {
     absl::MutexLock lock(&mu_);
     ++updates_;
@@ -343,7 +351,8 @@ MapSummary MapRegistry::SummaryLocked(const Entry& entry) const {
 }
 
 absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map,
-                                                   const MapVersion& version, bool* already) {
+                                                   const MapVersion& version,
+                                                   const PreparedMap* parent, bool* already) {
   const MapStore* store = options_.store;
   if (store != nullptr && store->Contains(map.id)) {
     // Registered through another replica (or before a restart).
@@ -358,8 +367,11 @@ absl::StatusOr<MapSummary> MapRegistry::DoRegister(const CanonicalMap& map,
     spdlog::error("map store: replacing unreadable {}: {}", map.id,
                   EscapeUntrusted(stored.status().message()));
   }
-  auto prepared = PreparedMap::Create(
-      *map.map, ToPrepareOptions(map.options, map.options.robot_radius), PrepareStop());
+  auto prepared =
+      parent != nullptr
+          ? PreparedMap::CreateVersion(*parent, *map.map, version.changes, PrepareStop())
+          : PreparedMap::Create(*map.map, ToPrepareOptions(map.options, map.options.robot_radius),
+                                PrepareStop());
   if (!prepared.ok()) {
     absl::MutexLock lock(&mu_);
     ++preparation_failures_;
@@ -392,8 +404,8 @@ absl::StatusOr<MapRegistry::Registration> MapRegistry::Register(const CanonicalM
   return RegisterVersion(map, MapVersion());
 }
 
-absl::StatusOr<MapRegistry::Registration> MapRegistry::RegisterVersion(const CanonicalMap& map,
-                                                                       const MapVersion& version) {
+absl::StatusOr<MapRegistry::Registration> MapRegistry::RegisterVersion(
+    const CanonicalMap& map, const MapVersion& version, std::shared_ptr<const PreparedMap> parent) {
   std::shared_ptr<PendingRegistration> pending;
   bool mine = false;
   {
@@ -414,7 +426,7 @@ absl::StatusOr<MapRegistry::Registration> MapRegistry::RegisterVersion(const Can
     return Registration{*pending->result, true};
   }
   bool already = false;
-  absl::StatusOr<MapSummary> result = DoRegister(map, version, &already);
+  absl::StatusOr<MapSummary> result = DoRegister(map, version, parent.get(), &already);
   {
     absl::MutexLock lock(&mu_);
     pending_.erase(map.id);

@@ -184,9 +184,13 @@ class MapRegistry {
 
   absl::StatusOr<std::shared_ptr<Entry>> FindOrLoad(absl::string_view id,
                                                     const StopCondition& wait);
-  absl::StatusOr<Registration> RegisterVersion(const CanonicalMap& map, const MapVersion& version);
+  // `parent`, when given, is the parent version's preparation at the map's
+  // radius: the version is prepared from it (PreparedMap::CreateVersion with
+  // version.changes), not from scratch.
+  absl::StatusOr<Registration> RegisterVersion(const CanonicalMap& map, const MapVersion& version,
+                                               std::shared_ptr<const PreparedMap> parent = nullptr);
   absl::StatusOr<MapSummary> DoRegister(const CanonicalMap& map, const MapVersion& version,
-                                        bool* already);
+                                        const PreparedMap* parent, bool* already);
   absl::Time Now() const { return options_.now ? options_.now() : absl::Now(); }
   // Erases `entry` when it expired by `now`; true when it did (the event is
   // appended to `events`, the store file removed).

@@ -143,22 +143,24 @@ absl::StatusOr<BatchSettings> ParseSettings(const ParsedFlags& flags) {
 }
 
 // The update: the edit applied to the map as read, then prepared the way the
-// server prepares a new version (MapRegistry::Update). That is a full
-// preparation today (the parent's data is not reused yet), so --full and the
-// update run the same pipeline; --full is the baseline to compare to.
+// server prepares a new version (MapRegistry::Update): derived from the
+// base's preparation (PreparedMap::CreateVersion). --full prepares the edited
+// map from scratch instead, the baseline to compare to.
 struct UpdatedMap {
   Map map;
   std::shared_ptr<const PreparedMap> prepared;
   double update_ms = 0;
 };
 
-absl::StatusOr<UpdatedMap> PrepareUpdate(const Map& base, const BatchSettings& s) {
+absl::StatusOr<UpdatedMap> PrepareUpdate(const Map& base, const PreparedMap& base_prepared,
+                                         const BatchSettings& s) {
   auto edited = ApplyMapEdit(base, s.edit);
   if (!edited.ok()) return edited.status();
   UpdatedMap out;
   out.map = *std::move(edited);
   const absl::Time t0 = absl::Now();
-  auto prepared = PreparedMap::Create(out.map, s.prepare);
+  auto prepared = s.full ? PreparedMap::Create(out.map, s.prepare)
+                         : PreparedMap::CreateVersion(base_prepared, out.map, s.edit);
   if (!prepared.ok()) return prepared.status();
   WarmCornerGraph(**prepared, s.planner);
   out.update_ms = absl::ToDoubleMilliseconds(absl::Now() - t0);
@@ -242,7 +244,7 @@ int RunPlanBatch(int argc, char** argv) {
 
   std::optional<UpdatedMap> update;
   if (!s.edit.empty()) {
-    auto prepared = PrepareUpdate(loaded->map, s);
+    auto prepared = PrepareUpdate(loaded->map, *loaded->prepared, s);
     if (!prepared.ok()) return PrintError(kName, prepared.status(), kExitError);
     update = *std::move(prepared);
   }
