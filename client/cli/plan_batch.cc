@@ -196,6 +196,8 @@ nlohmann::ordered_json PreparationJson(const Map& map, const PrepareStats& st,
     info["update_full"] = s.full;
     info["update_boxes"] = {{"block", s.edit.block.size()}, {"clear", s.edit.clear.size()}};
     info["update_parts_ms"] = PartsJson(update->prepared->stats());
+    // A version shares nothing with its parent yet: this is what it adds.
+    info["update_bytes_held"] = update->prepared->stats().bytes_held;
   }
   return info;
 }

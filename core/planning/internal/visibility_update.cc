@@ -298,25 +298,115 @@ absl::Status FreshPairs(const std::vector<Node>& nodes, const StopCondition& sto
   return absl::OkStatus();
 }
 
+// The kept nodes on a uniform grid of buckets (local coordinates), each
+// bucket's nodes in increasing order, its box grown by a hair so that
+// rounding in the cone test below can only keep a bucket.
+class KeptBuckets {
+ public:
+  explicit KeptBuckets(const std::vector<Node>& nodes) {
+    Box b{Vec2(kInf, kInf), Vec2(-kInf, -kInf)};
+    size_t kept = 0;
+    for (const Node& v : nodes) {
+      if (v.parent == kNone) continue;
+      b.min = b.min.cwiseMin(v.local);
+      b.max = b.max.cwiseMax(v.local);
+      ++kept;
+    }
+    if (kept == 0) return;
+    side_ = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(kept)) / 3), 1, 64);
+    bounds_ = b;
+    bw_ = std::max(b.Width(), 1e-300) / side_;
+    bh_ = std::max(b.Height(), 1e-300) / side_;
+    eps_ = 1e-9 * (std::abs(b.min.x()) + std::abs(b.min.y()) + b.Width() + b.Height() + 1);
+    start_.assign(static_cast<size_t>(side_) * side_ + 1, 0);
+    for (const Node& v : nodes) {
+      if (v.parent != kNone) ++start_[Of(v.local) + 1];
+    }
+    for (size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
+    items_.resize(start_.back());
+    std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (uint32_t v = 0; v < nodes.size(); ++v) {
+      if (nodes[v].parent != kNone) items_[fill[Of(nodes[v].local)]++] = v;
+    }
+  }
+
+  // Calls f(b) for every kept node b > a in a bucket that may hold points p
+  // with segment (from, p) meeting one of `boxes` (from outside them all).
+  template <typename F>
+  absl::Status ForNodesBehind(const Vec2& from, uint32_t a, const std::vector<Box>& boxes,
+                              F&& f) const {
+    for (int j = 0; j < side_; ++j) {
+      for (int i = 0; i < side_; ++i) {
+        const Box cell{bounds_.min + Vec2(i * bw_ - eps_, j * bh_ - eps_),
+                       bounds_.min + Vec2((i + 1) * bw_ + eps_, (j + 1) * bh_ + eps_)};
+        bool maybe = false;
+        for (const Box& c : boxes) maybe = maybe || MayMeetCone(from, c, cell);
+        if (!maybe) continue;
+        const size_t k = static_cast<size_t>(j) * side_ + i;
+        const uint32_t* first =
+            std::upper_bound(items_.data() + start_[k], items_.data() + start_[k + 1], a);
+        for (const uint32_t* it = first; it != items_.data() + start_[k + 1]; ++it) {
+          if (absl::Status s = f(*it); !s.ok()) return s;
+        }
+      }
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  size_t Of(const Vec2& p) const {
+    const int i = std::clamp(static_cast<int>((p.x() - bounds_.min.x()) / bw_), 0, side_ - 1);
+    const int j = std::clamp(static_cast<int>((p.y() - bounds_.min.y()) / bh_), 0, side_ - 1);
+    return static_cast<size_t>(j) * side_ + i;
+  }
+  // The cone from `apex` (outside c) spanned by c is the meet of two half
+  // planes through the apex and c's extreme corners: `cell` is outside it
+  // when all its corners lie strictly outside one of them.
+  static bool MayMeetCone(const Vec2& apex, const Box& c, const Box& cell) {
+    const Vec2 cc[4] = {c.min, Vec2(c.max.x(), c.min.y()), c.max, Vec2(c.min.x(), c.max.y())};
+    if (c.ContainsClosed(apex)) return true;
+    int lft = 0, rgt = 0;  // Extreme corners: all others right of (left of) apex -> it.
+    for (int k = 1; k < 4; ++k) {
+      if (Cross(apex, cc[lft], cc[k]) > 0) lft = k;
+      if (Cross(apex, cc[rgt], cc[k]) < 0) rgt = k;
+    }
+    const Vec2 pc[4] = {cell.min, Vec2(cell.max.x(), cell.min.y()), cell.max,
+                        Vec2(cell.min.x(), cell.max.y())};
+    bool all_left = true, all_right = true;
+    for (const Vec2& p : pc) {
+      all_left = all_left && Cross(apex, cc[lft], p) > 0;
+      all_right = all_right && Cross(apex, cc[rgt], p) < 0;
+    }
+    return !all_left && !all_right;
+  }
+
+  Box bounds_;
+  int side_ = 0;
+  double bw_ = 1, bh_ = 1, eps_ = 0;
+  std::vector<uint32_t> start_, items_;
+};
+
 // Pairs of kept nodes whose segment meets a cleared box: they may see each
-// other now.
+// other now. Only nodes in buckets behind a cleared box (seen from the
+// first node) are tried.
 absl::Status KeptPairsAcrossClears(const std::vector<Node>& nodes, const Space& space,
                                    const StopCondition& stop, PairCollector* out) {
   if (space.cleared().empty()) return absl::OkStatus();
+  const KeptBuckets buckets(nodes);
   const uint32_t n = static_cast<uint32_t>(nodes.size());
   for (uint32_t a = 0; a < n; ++a) {
     if (nodes[a].parent == kNone) continue;
     if (StopReason why = stop.Check(); why != StopReason::kNone) return StopStatus(why);
     const Node& na = nodes[a];
-    for (uint32_t b = a + 1; b < n; ++b) {
+    absl::Status s = buckets.ForNodesBehind(na.local, a, space.cleared(), [&](uint32_t b) {
       const Node& nb = nodes[b];
-      if (nb.parent == kNone) continue;
       const Vec2 u = nb.pos - na.pos;
-      if (!Taut(na.quadrant, u) || !Taut(nb.quadrant, -u)) continue;
-      if (!MeetsAny(na.local, nb.local, space.cleared())) continue;
-      if (!space.SegmentFree(na.local, nb.local, na.pos, nb.pos)) continue;
-      if (absl::Status s = out->Add(a, b); !s.ok()) return s;
-    }
+      if (!Taut(na.quadrant, u) || !Taut(nb.quadrant, -u)) return absl::OkStatus();
+      if (!MeetsAny(na.local, nb.local, space.cleared())) return absl::OkStatus();
+      if (!space.SegmentFree(na.local, nb.local, na.pos, nb.pos)) return absl::OkStatus();
+      return out->Add(a, b);
+    });
+    if (!s.ok()) return s;
   }
   return absl::OkStatus();
 }
