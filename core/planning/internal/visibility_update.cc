@@ -52,6 +52,30 @@ bool InAny(const Vec2& p, const std::vector<Box>& boxes) {
   return false;
 }
 
+// Grid cells that recently blocked a segment from the same node, most
+// recent first: a cell that blocked one segment often blocks the next, and
+// testing it is one exact integer test instead of a walk.
+struct RecentCells {
+  static constexpr int kMax = 4;
+  std::pair<int, int> cells[kMax];
+  int size = 0;
+
+  bool Block(int xa, int ya, int xb, int yb) {
+    for (int k = 0; k < size; ++k) {
+      if (SegmentCrossesCell(xa, ya, xb, yb, cells[k].first, cells[k].second)) {
+        std::rotate(cells, cells + k, cells + k + 1);
+        return true;
+      }
+    }
+    return false;
+  }
+  void Add(std::pair<int, int> cell) {
+    size = std::min(size + 1, kMax);
+    std::rotate(cells, cells + size - 1, cells + size);
+    cells[0] = cell;
+  }
+};
+
 // The map as the update sees it. Region tests run in "local" coordinates:
 // world coordinates for rectangle worlds (change boxes grown by a hair, so
 // rounding can only make a test say "meets"), lattice vertex indices for
@@ -90,11 +114,18 @@ class Space {
     return grid_->origin + Vec2(i * grid_->resolution, j * grid_->resolution);
   }
   // a and b are nodes, in local coordinates (a before b in node order).
-  bool SegmentFree(const Vec2& a_local, const Vec2& b_local, const Vec2& a, const Vec2& b) const {
+  // `recent` (grids; may be null): blockers of earlier segments from a.
+  bool SegmentFree(const Vec2& a_local, const Vec2& b_local, const Vec2& a, const Vec2& b,
+                   RecentCells* recent = nullptr) const {
     if (grid_ == nullptr) return checker_.SegmentFree(a, b);
-    return padded_->OpenSegmentFree(static_cast<int>(a_local.x()), static_cast<int>(a_local.y()),
-                                    static_cast<int>(b_local.x()), static_cast<int>(b_local.y()),
-                                    nullptr);
+    const int xa = static_cast<int>(a_local.x()), ya = static_cast<int>(a_local.y());
+    const int xb = static_cast<int>(b_local.x()), yb = static_cast<int>(b_local.y());
+    if (recent == nullptr) return padded_->OpenSegmentFree(xa, ya, xb, yb, nullptr);
+    if (recent->Block(xa, ya, xb, yb)) return false;
+    std::pair<int, int> blocker{std::numeric_limits<int>::min(), 0};
+    if (padded_->OpenSegmentFree(xa, ya, xb, yb, &blocker)) return true;
+    if (blocker.first != std::numeric_limits<int>::min()) recent->Add(blocker);
+    return false;
   }
   const OccupancyGrid& grid() const { return *grid_; }
   const PaddedGrid& padded() const { return *padded_; }
@@ -398,12 +429,15 @@ absl::Status KeptPairsAcrossClears(const std::vector<Node>& nodes, const Space& 
     if (nodes[a].parent == kNone) continue;
     if (StopReason why = stop.Check(); why != StopReason::kNone) return StopStatus(why);
     const Node& na = nodes[a];
+    RecentCells recent;
     absl::Status s = buckets.ForNodesBehind(na.local, a, space.cleared(), [&](uint32_t b) {
       const Node& nb = nodes[b];
       const Vec2 u = nb.pos - na.pos;
       if (!Taut(na.quadrant, u) || !Taut(nb.quadrant, -u)) return absl::OkStatus();
       if (!MeetsAny(na.local, nb.local, space.cleared())) return absl::OkStatus();
-      if (!space.SegmentFree(na.local, nb.local, na.pos, nb.pos)) return absl::OkStatus();
+      if (!space.SegmentFree(na.local, nb.local, na.pos, nb.pos, &recent)) {
+        return absl::OkStatus();
+      }
       return out->Add(a, b);
     });
     if (!s.ok()) return s;
