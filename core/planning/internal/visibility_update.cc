@@ -259,11 +259,12 @@ class PairCollector {
       : nodes_(nodes), space_(space) {}
 
   // Tangent at both ends and free: an edge (a < b).
-  absl::Status Test(uint32_t a, uint32_t b) {
+  // `recent`: blockers of earlier segments from one of the two ends.
+  absl::Status Test(uint32_t a, uint32_t b, RecentCells* recent = nullptr) {
     const Node &na = nodes_[a], &nb = nodes_[b];
     const Vec2 u = nb.pos - na.pos;
     if (!Taut(na.quadrant, u) || !Taut(nb.quadrant, -u)) return absl::OkStatus();
-    if (!space_.SegmentFree(na.local, nb.local, na.pos, nb.pos)) return absl::OkStatus();
+    if (!space_.SegmentFree(na.local, nb.local, na.pos, nb.pos, recent)) return absl::OkStatus();
     return Add(a, b);
   }
   absl::Status Add(uint32_t a, uint32_t b) {
@@ -321,9 +322,10 @@ absl::Status FreshPairs(const std::vector<Node>& nodes, const StopCondition& sto
   for (uint32_t f = 0; f < n; ++f) {
     if (nodes[f].parent != kNone) continue;
     if (StopReason why = stop.Check(); why != StopReason::kNone) return StopStatus(why);
+    RecentCells recent;
     for (uint32_t u = 0; u < n; ++u) {
       if (u == f || (nodes[u].parent == kNone && u < f)) continue;
-      if (absl::Status s = out->Test(std::min(f, u), std::max(f, u)); !s.ok()) return s;
+      if (absl::Status s = out->Test(std::min(f, u), std::max(f, u), &recent); !s.ok()) return s;
     }
   }
   return absl::OkStatus();
