@@ -14,3 +14,10 @@ add_executable(dpnav-tour-oracle tour_oracle.cc)
 target_compile_options(dpnav-tour-oracle PRIVATE ${DPNAV_WARNINGS})
 target_include_directories(dpnav-tour-oracle PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpnav-tour-oracle PRIVATE dpnav_planning dpnav_map_io nlohmann_json::nlohmann_json)
+
+# The clearance/length table (bench/README.md): dp_plus, skeleton and
+# min_clearance paths on the ROS maps.
+add_executable(dpnav-clearance-table clearance_table.cc)
+target_compile_options(dpnav-clearance-table PRIVATE ${DPNAV_WARNINGS})
+target_include_directories(dpnav-clearance-table PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(dpnav-clearance-table PRIVATE dpnav_planning dpnav_map_io)
