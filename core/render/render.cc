@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <variant>
 
 #include "absl/strings/str_cat.h"
@@ -152,6 +153,26 @@ struct LegendLine {
   std::string text;
 };
 
+absl::Status ValidateOrder(const RenderOrderLayer& o) {
+  for (const DeviationRegion& w : o.waypoints) {
+    DPNAV_RETURN_IF_ERROR(CheckPoint(w.centre, "render: a waypoint"));
+    if (!(w.rx >= 0 && w.ry >= 0 && std::isfinite(w.rx) && std::isfinite(w.ry))) {
+      return absl::InvalidArgumentError("render: a waypoint's deviation must be finite and >= 0");
+    }
+  }
+  for (const PathArc& a : o.arcs) {
+    DPNAV_RETURN_IF_ERROR(CheckPoint(a.centre, "render: an arc's centre"));
+    if (!(a.radius >= 0 && std::isfinite(a.radius) && std::isfinite(a.start_angle) &&
+          std::isfinite(a.sweep))) {
+      return absl::InvalidArgumentError("render: malformed arc");
+    }
+  }
+  if (o.min_clearance_at) {
+    DPNAV_RETURN_IF_ERROR(CheckPoint(*o.min_clearance_at, "render: the min-clearance point"));
+  }
+  return absl::OkStatus();
+}
+
 absl::Status Validate(const RenderInput& input, const RenderOptions& options) {
   if (input.map == nullptr) return absl::InvalidArgumentError("render: no map given");
   DPNAV_RETURN_IF_ERROR(ValidateMap(*input.map));
@@ -180,6 +201,7 @@ absl::Status Validate(const RenderInput& input, const RenderOptions& options) {
   }
   if (input.start) DPNAV_RETURN_IF_ERROR(CheckPoint(*input.start, "render: start"));
   if (input.goal) DPNAV_RETURN_IF_ERROR(CheckPoint(*input.goal, "render: goal"));
+  if (input.order) DPNAV_RETURN_IF_ERROR(ValidateOrder(*input.order));
   return absl::OkStatus();
 }
 
@@ -279,6 +301,52 @@ void AppendStartAndGoal(const RenderInput& input, const Frame& frame, std::strin
   }
 }
 
+// An SVG path of the driven curve: tangent segments and arcs ("A" commands;
+// the y axis may flip, which flips the sweep flag), each arc also drawn alone
+// as path.arc so it can be found and measured.
+void AppendArcs(const RenderOrderLayer& order, const Frame& frame, std::string* out) {
+  if (order.arcs.empty()) return;
+  std::string d = absl::StrCat("M", frame.Point(order.arcs_start));
+  for (const PathArc& a : order.arcs) {
+    const Vec2 p0 = a.StartPoint(), p1 = a.EndPoint();
+    absl::StrAppend(&d, " L", frame.Point(p0));
+    if (a.radius == 0) continue;
+    const bool sweep_flag = (a.sweep > 0) == (frame.y_axis == YAxis::kDown);
+    const std::string arc_cmd =
+        absl::StrCat(" A", Num(a.radius * frame.scale), ",", Num(a.radius * frame.scale), " 0 ",
+                     std::abs(a.sweep) > std::numbers::pi ? 1 : 0, ",", sweep_flag ? 1 : 0, " ",
+                     frame.Point(p1));
+    absl::StrAppend(&d, arc_cmd);
+    absl::StrAppend(out, "<path class=\"arc\" data-radius=\"", Num(a.radius), "\" d=\"M",
+                    frame.Point(p0), arc_cmd,
+                    "\" fill=\"none\" stroke=\"#e7298a\" stroke-width=\"4\" "
+                    "stroke-opacity=\"0.5\"/>\n");
+  }
+  absl::StrAppend(&d, " L", frame.Point(order.arcs_goal));
+  absl::StrAppend(out, "<path class=\"driven\" d=\"", d,
+                  "\" fill=\"none\" stroke=\"#e7298a\" stroke-width=\"1.5\"/>\n");
+}
+
+void AppendOrder(const RenderOrderLayer& order, const Frame& frame, std::string* out) {
+  for (const DeviationRegion& w : order.waypoints) {
+    const std::string cx = Num(frame.X(w.centre.x())), cy = Num(frame.Y(w.centre.y()));
+    if (!w.IsPoint()) {
+      absl::StrAppend(out, "<ellipse class=\"deviation\" cx=\"", cx, "\" cy=\"", cy, "\" rx=\"",
+                      Num(w.rx * frame.scale), "\" ry=\"", Num(w.ry * frame.scale),
+                      "\" fill=\"#ffff99\" fill-opacity=\"0.5\" stroke=\"#b15928\"/>\n");
+    }
+    absl::StrAppend(out, "<circle class=\"waypoint\" cx=\"", cx, "\" cy=\"", cy,
+                    "\" r=\"4\" fill=\"#b15928\" stroke=\"#000000\"/>\n");
+  }
+  AppendArcs(order, frame, out);
+  if (order.min_clearance_at) {
+    absl::StrAppend(out, "<circle class=\"min-clearance\" data-clearance=\"",
+                    Num(order.min_clearance), "\" cx=\"", Num(frame.X(order.min_clearance_at->x())),
+                    "\" cy=\"", Num(frame.Y(order.min_clearance_at->y())),
+                    "\" r=\"6\" fill=\"none\" stroke=\"#e31a1c\" stroke-width=\"2\"/>\n");
+  }
+}
+
 // The legend below the map area.
 void AppendLegend(const std::vector<LegendLine>& legend, const Frame& frame, std::string* out) {
   const double y0 = frame.top + frame.height_px + kPad;
@@ -367,6 +435,7 @@ absl::StatusOr<std::string> RenderSvg(const RenderInput& input, const RenderOpti
   }
   AppendIterations(input.iterations, frame, &out);
   AppendPaths(input.paths, colors, frame, &out);
+  if (input.order) AppendOrder(*input.order, frame, &out);
   AppendStartAndGoal(input, frame, &out);
   if (!legend.empty()) AppendLegend(legend, frame, &out);
   absl::StrAppend(&out, "</svg>\n");

@@ -16,6 +16,10 @@
 //   polyline.iteration       one per DP iteration
 //   polyline.path            one per path, with data-label
 //   circle.start, circle.goal, g.legend (text lines), text.title
+//   orders (RenderInput::order): ellipse.deviation per waypoint region (a disc
+//   or an ellipse), circle.waypoint per waypoint, path.arc per arc of a
+//   driven path (data-radius, SVG arc commands), circle.min-clearance at the
+//   path's least-clearance point (data-clearance)
 //
 // Pure functions of their inputs: thread-safe.
 #ifndef DPNAV_CORE_RENDER_RENDER_H_
@@ -29,9 +33,11 @@
 #include "absl/strings/string_view.h"
 #include "core/planning/geometry.h"
 #include "core/planning/map.h"
+#include "core/planning/path_arcs.h"
 #include "core/planning/prepared_map.h"
 #include "core/planning/raster.h"
 #include "core/planning/skeleton_graph.h"
+#include "core/planning/tour.h"
 
 namespace dpnav {
 
@@ -56,6 +62,17 @@ struct RenderRaster {
   double opacity = 1.0;
 };
 
+// An order's extras: its waypoints and their allowed deviations, the arcs of
+// its driven path (path_arcs.h: a tangent segment joins each to the next,
+// from the first path's start to its goal), its least-clearance point.
+struct RenderOrderLayer {
+  std::vector<DeviationRegion> waypoints;
+  std::vector<PathArc> arcs;  // Radius 0 (a kept corner) is drawn as a point.
+  Vec2 arcs_start{0, 0}, arcs_goal{0, 0};
+  std::optional<Vec2> min_clearance_at;
+  double min_clearance = 0;
+};
+
 struct RenderInput {
   const Map* map = nullptr;                 // Required: the map planned on (inflated).
   const Map* original_map = nullptr;        // Optional: before inflation, drawn darker on top.
@@ -67,6 +84,7 @@ struct RenderInput {
   std::optional<Vec2> goal;
   std::string title;               // Empty = the map's name.
   std::vector<std::string> notes;  // Extra legend lines (planner settings...).
+  std::optional<RenderOrderLayer> order;
 };
 
 // The map (inflated) and skeleton graph of `prepared`; the caller adds paths.
