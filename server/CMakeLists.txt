@@ -23,7 +23,9 @@ add_library(dpnav_server_lib STATIC
   map_watch.cc
   metrics.cc
   metrics_http.cc
+  plan_clearance.cc
   plan_orders.cc
+  render_orders.cc
   planner_service.cc
   planner_service_admin.cc
   render_handler.cc

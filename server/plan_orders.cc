@@ -4,8 +4,10 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "core/planning/path_arcs.h"
 #include "core/planning/path_clearance.h"
 #include "core/planning/path_timing.h"
+#include "server/plan_clearance.h"
 #include "server/planner_service.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
@@ -61,12 +63,37 @@ void FillTour(const TourResult& r, int64_t queue_us, v1::PlanPathResponse* out) 
   out->mutable_counters()->set_collision_checks(r.counters.collision_checks);
 }
 
-// Headings, times and clearance of the path in `out`.
-void Annotate(const PreparedMap& prepared, const v1::PlanPathRequest& request,
-              v1::PlanPathResponse* out) {
+// The path's corners as arcs of the turning radius (FitArcs).
+grpc::Status FillArcs(const PreparedMap& prepared, const v1::PlanPathRequest& request,
+                      const Polyline& path, v1::PlanPathResponse* out) {
+  ArcOptions o;
+  o.turning_radius = request.turning_radius();
+  if (request.has_start_heading()) o.start_heading = request.start_heading();
+  if (request.has_goal_heading()) o.goal_heading = request.goal_heading();
+  auto arcs = FitArcs(prepared.map(), prepared.checker(), path, o);
+  if (!arcs.ok()) return ToGrpcStatus(arcs.status());
+  for (const PathArc& a : arcs->arcs) {
+    v1::PathArc* p = out->add_arcs();
+    SetPoint(a.centre, p->mutable_centre());
+    p->set_radius(a.radius);
+    p->set_start_angle(a.start_angle);
+    p->set_sweep(a.sweep);
+    p->set_first_vertex(a.first_vertex);
+    p->set_last_vertex(a.last_vertex);
+  }
+  out->set_driven_length(arcs->length);
+  for (int k : arcs->kept_corners) out->add_kept_corners(k);
+  out->set_start_heading_honoured(arcs->start_heading_honoured);
+  out->set_goal_heading_honoured(arcs->goal_heading_honoured);
+  return grpc::Status::OK;
+}
+
+// Headings, times, clearance and arcs of the path in `out`.
+grpc::Status Annotate(const PreparedMap& prepared, const v1::PlanPathRequest& request,
+                      v1::PlanPathResponse* out) {
   Polyline path;
   for (const v1::Point& p : out->path()) path.emplace_back(p.x(), p.y());
-  if (path.empty()) return;
+  if (path.empty()) return grpc::Status::OK;
   const double goal_heading = request.has_goal_heading() ? request.goal_heading() : std::nan("");
   for (double h : PathHeadings(path, goal_heading)) out->add_headings(h);
   if (request.speed() > 0) {
@@ -79,13 +106,16 @@ void Annotate(const PreparedMap& prepared, const v1::PlanPathRequest& request,
   const PathClearance c = MinClearance(prepared.map(), path);
   out->set_min_clearance(c.clearance);
   SetPoint(c.where, out->mutable_min_clearance_at());
+  if (request.turning_radius() > 0) return FillArcs(prepared, request, path, out);
+  return grpc::Status::OK;
 }
 
 }  // namespace
 
 bool HasOrderFields(const v1::PlanPathRequest& r) {
   return r.waypoints_size() > 0 || r.has_goal_heading() || r.speed() != 0 ||
-         r.acceleration() != 0 || r.has_goal_region();
+         r.acceleration() != 0 || r.has_goal_region() || r.turning_radius() != 0 ||
+         r.has_start_heading() || r.min_clearance() != 0;
 }
 
 absl::Status CheckOrderFields(const v1::PlanPathRequest& r) {
@@ -104,6 +134,15 @@ absl::Status CheckOrderFields(const v1::PlanPathRequest& r) {
   }
   if (r.has_goal_heading() && !std::isfinite(r.goal_heading())) {
     return absl::InvalidArgumentError("goal_heading is not finite");
+  }
+  if (!std::isfinite(r.turning_radius()) || r.turning_radius() < 0) {
+    return absl::InvalidArgumentError("turning_radius must be finite and >= 0");
+  }
+  if (!std::isfinite(r.min_clearance()) || r.min_clearance() < 0) {
+    return absl::InvalidArgumentError("min_clearance must be finite and >= 0");
+  }
+  if (r.has_start_heading() && !std::isfinite(r.start_heading())) {
+    return absl::InvalidArgumentError("start_heading is not finite");
   }
   if (!std::isfinite(r.speed()) || r.speed() < 0) {
     return absl::InvalidArgumentError("speed must be finite and >= 0");
@@ -128,20 +167,24 @@ grpc::Status PlanOrderOnMap(const PreparedMap& prepared, const v1::PlanPathReque
                             const StopCondition& stop, int64_t queue_us, Metrics* metrics,
                             v1::PlanPathResponse* response) {
   if (request.waypoints_size() == 0 && !request.has_goal_region()) {
-    grpc::Status s = PlanPathOnMap(prepared, request, stop, queue_us, metrics, response);
-    if (s.ok()) Annotate(prepared, request, response);
+    grpc::Status s = request.min_clearance() > 0
+                         ? PlanClearancePath(prepared, request, stop, queue_us, response)
+                         : PlanPathOnMap(prepared, request, stop, queue_us, metrics, response);
+    if (s.ok()) s = Annotate(prepared, request, response);
     return s;
   }
   const TourRequest tour = ToTourRequest(request);
-  const TourResult result = PlanTour(prepared, tour, stop);
+  const TourResult result =
+      request.min_clearance() > 0
+          ? PlanClearanceTour(prepared, tour, request.min_clearance(), stop, response)
+          : PlanTour(prepared, tour, stop);
   if (metrics != nullptr) {
     metrics->RecordPlan(PlannerKindName(tour.planner), PlanOutcomeName(result.outcome),
                         result.total_us * 1e-6);
   }
   if (OutcomeIsRpcError(result.outcome)) return OutcomeRpcStatus(result.outcome, result.message);
   FillTour(result, queue_us, response);
-  Annotate(prepared, request, response);
-  return grpc::Status::OK;
+  return Annotate(prepared, request, response);
 }
 
 }  // namespace dpnav::server

@@ -1,5 +1,6 @@
 // PlanPath's order fields (waypoints with allowed deviations, goal heading,
-// speed and acceleration, the goal's region): their checks, the conversion to
+// speed and acceleration, the goal's region, turning radius and start
+// heading): their checks, the conversion to
 // core's TourRequest, and the planning of an order once the prepared map is
 // in hand. Plain functions: thread-safe.
 #ifndef DPNAV_SERVER_PLAN_ORDERS_H_

@@ -13,6 +13,7 @@
 #include "core/render/render.h"
 #include "core/render/render_plan.h"
 #include "core/render/render_png.h"
+#include "server/render_orders.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
 #include "server/untrusted_text.h"
@@ -88,7 +89,7 @@ absl::Status CheckRenderPath(const v1::RenderPathRequest& r) {
     return absl::InvalidArgumentError(
         absl::StrCat("units: ", r.units().size(), " bytes, at most ", kRenderMaxUnitsBytes));
   }
-  return absl::OkStatus();
+  return CheckRenderOrder(r);
 }
 
 namespace {
@@ -171,6 +172,9 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
   input.start = picture.start;
   input.goal = picture.goal;
   input.title = request.title();
+  if (absl::Status s = AddRenderOrder(prepared, request, stop, &input); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
   absl::StatusOr<std::string> svg = RenderSvg(input, RenderOptionsFor(request));
   if (!svg.ok()) return ToGrpcStatus(svg.status());
 

@@ -70,6 +70,7 @@ find_package(EXPAT REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # render_test parses the SVG it renders with expat (Debian: libexpat1-dev).
 target_link_libraries(render_test PRIVATE EXPAT::EXPAT)
+target_link_libraries(render_orders_test PRIVATE EXPAT::EXPAT)
 
 # Server and client tests: their owners set the libraries these link (see
 # server/CMakeLists.txt and client/CMakeLists.txt, which define the targets).
@@ -91,6 +92,7 @@ endif()
 set(DPNAV_TEST_LIBS ${DPNAV_CORE_LIBS} dpnav_testing nlohmann_json::nlohmann_json EXPAT::EXPAT)
 set(DPNAV_CLI_SERVER_TESTS cli_bad_input_test cli_render_test cli_server_test
     cli_live_maps_test)
+list(APPEND DPNAV_CLI_SERVER_TESTS cli_drive_flags_test)
 if(DPNAV_BUILD_SERVER AND TARGET dpnav_client AND TARGET dpnav_server_lib)
   list(APPEND DPNAV_TEST_LIBS dpnav_client dpnav_server_lib)
   dpnav_add_tests(cli)
@@ -106,6 +108,9 @@ endforeach()
 # RenderPath over gRPC parses the SVG with expat (tests/testing/svg_check.h).
 if(TARGET server_render_test)
   target_link_libraries(server_render_test PRIVATE EXPAT::EXPAT)
+endif()
+if(TARGET server_render_orders_test)
+  target_link_libraries(server_render_orders_test PRIVATE EXPAT::EXPAT)
 endif()
 
 # The layout's walls (docs/ARCHITECTURE.md): private internal/ headers and the

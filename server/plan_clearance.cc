@@ -1,0 +1,77 @@
+#include "server/plan_clearance.h"
+
+#include "core/planning/clearance_plan.h"
+#include "core/planning/path_clearance.h"
+#include "server/request_validation.h"
+#include "server/status_mapping.h"
+#include "server/untrusted_text.h"
+
+namespace dpnav::server {
+namespace {
+
+void SetPoint(const Vec2& p, v1::Point* out) {
+  out->set_x(p.x());
+  out->set_y(p.y());
+}
+
+void AddPassage(const ClearancePassage& p, v1::PlanPathResponse* out) {
+  v1::ClearancePassage* q = out->add_clearance_fallbacks();
+  q->set_first_vertex(p.first_vertex);
+  q->set_last_vertex(p.last_vertex);
+  SetPoint(p.from, q->mutable_from());
+  SetPoint(p.to, q->mutable_to());
+  q->set_clearance(p.clearance);
+}
+
+absl::StatusOr<std::shared_ptr<const PreparedMap>> Grown(const PreparedMap& prepared, double c,
+                                                         const StopCondition& stop) {
+  auto map = ClearanceMap(prepared.map(), c);
+  if (!map.ok()) return map.status();
+  return PreparedMap::Create(*map, {}, stop);
+}
+
+}  // namespace
+
+grpc::Status PlanClearancePath(const PreparedMap& prepared, const v1::PlanPathRequest& request,
+                               const StopCondition& stop, int64_t queue_us,
+                               v1::PlanPathResponse* out) {
+  const double c = request.min_clearance();
+  auto grown = Grown(prepared, c, stop);
+  if (!grown.ok()) return ToGrpcStatus(grown.status());
+  const PlanRequest plan = ToPlanRequest(request.options(), request.start(), request.goal());
+  auto r = PlanWithClearance(prepared, **grown, plan, c, stop);
+  if (!r.ok()) return ToGrpcStatus(r.status());
+  const PlanResult& p = r->result;
+  if (OutcomeIsRpcError(p.outcome)) return OutcomeRpcStatus(p.outcome, p.message);
+  out->set_outcome(ToProtoOutcome(p.outcome));
+  out->set_message(EscapeUntrusted(p.message));
+  for (const Vec2& v : p.path) SetPoint(v, out->add_path());
+  out->set_length(p.length);
+  out->set_goal_adjusted(p.goal_adjusted);
+  SetPoint(p.goal_used, out->mutable_goal_used());
+  out->set_queue_us(queue_us);
+  out->set_plan_us(static_cast<int64_t>(p.total_us));
+  for (const ClearancePassage& f : r->fallbacks) AddPassage(f, out);
+  return grpc::Status::OK;
+}
+
+TourResult PlanClearanceTour(const PreparedMap& prepared, const TourRequest& tour, double c,
+                             const StopCondition& stop, v1::PlanPathResponse* out) {
+  auto grown = Grown(prepared, c, stop);
+  if (grown.ok()) {
+    TourResult r = PlanTour(**grown, tour, stop);
+    if (r.ok()) return r;
+  }
+  TourResult r = PlanTour(prepared, tour, stop);
+  if (!r.path.empty()) {
+    ClearancePassage whole;
+    whole.last_vertex = static_cast<int>(r.path.size()) - 1;
+    whole.from = r.path.front();
+    whole.to = r.path.back();
+    whole.clearance = MinClearance(prepared.map(), r.path).clearance;
+    AddPassage(whole, out);
+  }
+  return r;
+}
+
+}  // namespace dpnav::server
