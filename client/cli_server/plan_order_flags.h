@@ -1,6 +1,6 @@
 // The remote `plan` command's order flags (--via, --goal-heading, --speed,
-// --acceleration) into a PlanPathRequest, and the order part of its answer.
-// Plain functions; the printing ones write to stdout: call from one thread.
+// --acceleration, --turning-radius, --start-heading) into a PlanPathRequest, and the order part of
+// its answer. Plain functions; the printing ones write to stdout: call from one thread.
 #ifndef DPNAV_CLIENT_CLI_SERVER_PLAN_ORDER_FLAGS_H_
 #define DPNAV_CLIENT_CLI_SERVER_PLAN_ORDER_FLAGS_H_
 
@@ -18,10 +18,13 @@ absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* reques
 // lines; a plain plan keeps the `plan-batch` line format).
 bool IsOrder(const v1::PlanPathRequest& request);
 
-// "# waypoints reached n, min clearance c at (x, y), eta t s" when present.
+// "# waypoints reached n, min clearance c at (x, y), eta t s" when present;
+// with arcs a "# driven length" line and one "arc CX CY R A0 SWEEP" line each.
 void PrintOrderSummary(const v1::PlanPathResponse& response);
 
-// "reached", "min_clearance", "headings", "eta_s" into a --json line.
+// "reached", "min_clearance", "headings", "eta_s" (and with arcs "arcs" as
+// [cx, cy, r, start_angle, sweep], "driven_length", "kept_corners") into a
+// --json line.
 void AddOrderJson(const v1::PlanPathResponse& response, nlohmann::ordered_json* line);
 
 }  // namespace dpnav::cli

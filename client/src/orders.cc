@@ -1,6 +1,8 @@
 #include "dpnav/orders.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,31 @@ absl::StatusOr<v1::Waypoint> ParseWaypoint(absl::string_view text) {
     return MakeEllipseWaypoint(v[0], v[1], v[2], v[3]);
   }
   return MakeWaypoint(v[0], v[1], v[2]);
+}
+
+std::vector<v1::Point> DrivenPath(const v1::PlanPathResponse& r, double step) {
+  std::vector<v1::Point> out;
+  if (r.arcs_size() == 0 || r.path_size() == 0) return {r.path().begin(), r.path().end()};
+  if (!(step > 0)) step = std::numeric_limits<double>::infinity();
+  auto add = [&](double x, double y) {
+    v1::Point p;
+    p.set_x(x);
+    p.set_y(y);
+    out.push_back(p);
+  };
+  add(r.path(0).x(), r.path(0).y());
+  for (const v1::PathArc& a : r.arcs()) {
+    const double len = a.radius() * std::abs(a.sweep());
+    const int n =
+        a.radius() > 0 ? std::max(1, static_cast<int>(std::min(1e6, std::ceil(len / step)))) : 0;
+    for (int i = 0; i <= n; ++i) {
+      const double t = a.start_angle() + a.sweep() * i / std::max(n, 1);
+      add(a.centre().x() + a.radius() * std::cos(t), a.centre().y() + a.radius() * std::sin(t));
+    }
+  }
+  const v1::Point& g = r.path(r.path_size() - 1);
+  add(g.x(), g.y());
+  return out;
 }
 
 void AddWaypoint(const v1::Waypoint& waypoint, v1::PlanPathRequest* request) {
