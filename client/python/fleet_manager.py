@@ -13,6 +13,12 @@ manager makes before deciding to replan.
 Tasks come from a scenario file in the MovingAI layout with world
 coordinates (`bucket map width height sx sy gx gy optimal`), one robot per
 line. Exit status: 0 when every robot got a valid path, 1 otherwise.
+
+With --close X0,Y0,X1,Y1 (repeatable; needs the bearer token), it then does
+what a fleet manager does when part of the floor closes: it watches the map
+(WatchMap), blocks the boxes in one UpdateMap, waits for the new version's
+event on the stream, validates every robot's path against that version and
+replans the robots whose paths the change broke.
 """
 
 import argparse
@@ -90,6 +96,70 @@ def read_tasks(path, robots):
     return tasks
 
 
+def parse_box(text):
+    """X0,Y0,X1,Y1 as a dpnav.v1.Rectangle (corners in any order)."""
+    try:
+        x0, y0, x1, y1 = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X0,Y0,X1,Y1, got {text!r}")
+    return dpnav_pb2.Rectangle(min_x=min(x0, x1), min_y=min(y0, y1),
+                               max_x=max(x0, x1), max_y=max(y0, y1))
+
+
+def plan_all(stub, map_id, tasks, call):
+    batch = dpnav_pb2.PlanPathsRequest(map_id=map_id)
+    for (sx, sy), (gx, gy) in tasks:
+        batch.queries.add(start=dpnav_pb2.Point(x=sx, y=sy),
+                          goal=dpnav_pb2.Point(x=gx, y=gy))
+    return stub.PlanPaths(batch, **call).results
+
+
+def is_valid(stub, map_id, path, call):
+    check = stub.ValidatePath(dpnav_pb2.ValidatePathRequest(map_id=map_id, path=path), **call)
+    return check.valid, check.first_invalid_index
+
+
+def close_and_replan(stub, map_id, boxes, tasks, paths, call):
+    """Watch the map, block `boxes`, and replan the robots the new version breaks.
+
+    Returns whether every robot has a valid path on the new version.
+    """
+    # The watch is in place once its first event (WATCHING) arrives, so an
+    # update made after it cannot be missed.
+    events = stub.WatchMap(dpnav_pb2.WatchMapRequest(map_id=map_id), **call)
+    try:
+        first = next(events)
+        if first.kind != dpnav_pb2.WatchMapEvent.KIND_WATCHING:
+            raise ValueError("WatchMap: the first event is not WATCHING")
+        update = stub.UpdateMap(dpnav_pb2.UpdateMapRequest(map_id=map_id, block=boxes), **call)
+        new_id = update.map_id
+        print(f"update {new_id} (version {update.info.version} of {update.info.base_id}, "
+              f"{len(boxes)} {'box' if len(boxes) == 1 else 'boxes'} blocked)")
+        for event in events:
+            if (event.kind == dpnav_pb2.WatchMapEvent.KIND_NEW_VERSION
+                    and event.map_id == new_id):
+                print(f"event NEW_VERSION {event.map_id} version {event.info.version}")
+                break
+    finally:
+        events.cancel()
+
+    broken = [robot for robot, path in enumerate(paths)
+              if path is not None and not is_valid(stub, new_id, path, call)[0]]
+    print("broken robots: " + (" ".join(str(r) for r in broken) if broken else "none"))
+    if not broken:
+        return all(path is not None for path in paths)
+    replans = plan_all(stub, new_id, [tasks[r] for r in broken], call)
+    all_ok = len(replans) == len(broken)
+    for robot, result in zip(broken, replans):
+        valid = (result.outcome == dpnav_pb2.OUTCOME_OK
+                 and is_valid(stub, new_id, result.path, call)[0])
+        all_ok = all_ok and valid
+        outcome = dpnav_pb2.PlanOutcome.Name(result.outcome).removeprefix("OUTCOME_")
+        print(f"robot {robot}: replanned on {new_id}: {outcome} length {result.length:.1f}, "
+              f"{'valid' if valid else 'NOT valid'}")
+    return all_ok
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--target", default="127.0.0.1:50051",
@@ -100,6 +170,10 @@ def main():
     parser.add_argument("--token", default=os.environ.get("DPNAV_TOKEN", ""),
                         help="bearer token (default: $DPNAV_TOKEN)")
     parser.add_argument("--deadline", type=float, default=30.0, help="seconds per call")
+    parser.add_argument("--close", type=parse_box, action="append", default=[],
+                        metavar="X0,Y0,X1,Y1",
+                        help="after planning, block this box in an update and replan "
+                             "the robots it breaks (repeatable)")
     args = parser.parse_args()
 
     metadata = [("authorization", f"Bearer {args.token}")] if args.token else []
@@ -113,25 +187,23 @@ def main():
               f"skeleton {info.skeleton_vertices} vertices)")
 
         tasks = read_tasks(args.tasks, args.robots)
-        batch = dpnav_pb2.PlanPathsRequest(map_id=reg.map_id)
-        for (sx, sy), (gx, gy) in tasks:
-            batch.queries.add(start=dpnav_pb2.Point(x=sx, y=sy),
-                              goal=dpnav_pb2.Point(x=gx, y=gy))
-        plans = stub.PlanPaths(batch, timeout=args.deadline, metadata=metadata)
+        call = {"timeout": args.deadline, "metadata": metadata}
+        plans = plan_all(stub, reg.map_id, tasks, call)
 
-        all_ok = len(plans.results) == len(tasks) and len(tasks) > 0
-        for robot, result in enumerate(plans.results):
+        all_ok = len(plans) == len(tasks) and len(tasks) > 0
+        paths = []
+        for robot, result in enumerate(plans):
             outcome = dpnav_pb2.PlanOutcome.Name(result.outcome).removeprefix("OUTCOME_")
-            valid = False
-            if result.outcome == dpnav_pb2.OUTCOME_OK:
-                check = stub.ValidatePath(
-                    dpnav_pb2.ValidatePathRequest(map_id=reg.map_id, path=result.path),
-                    timeout=args.deadline, metadata=metadata)
-                valid = check.valid
+            valid = (result.outcome == dpnav_pb2.OUTCOME_OK
+                     and is_valid(stub, reg.map_id, result.path, call)[0])
             all_ok = all_ok and valid
+            paths.append(result.path if valid else None)
             print(f"robot {robot}: {outcome} length {result.length:.1f} "
                   f"{len(result.path)} points, plan {result.plan_us} us, "
                   f"{'valid' if valid else 'NOT valid'}")
+        if args.close:
+            all_ok = close_and_replan(stub, reg.map_id, args.close, tasks, paths,
+                                      call) and all_ok
     return 0 if all_ok else 1
 
 

@@ -2,12 +2,19 @@
 // stubs generated at build time) against a real in-process server.
 #include <unistd.h>
 
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "core/io/map_io.h"
+#include "core/io/scenario.h"
 #include "dpnav/client.h"
 #include "gtest/gtest.h"
 #include "server/server.h"
 #include "tests/client/client_test_util.h"
+#include "tests/testing/brute_force.h"
 
 namespace dpnav {
 namespace {
@@ -17,14 +24,25 @@ using dpnav::testing::ReadWholeFile;
 using dpnav::testing::RunCommand;
 using dpnav::testing::SourcePath;
 
-TEST(PythonExampleTest, FleetManagerRegistersAndPlansForEveryRobot) {
+// The Python interpreter the build found, or "" when the stubs are missing.
+std::string PythonWithStubs() {
   const std::string python(
       absl::StripAsciiWhitespace(ReadWholeFile(BinaryPath("client/python/python3_path.txt"))));
   const std::string gen = BinaryPath("client/python/gen");
   if (python.empty() || ::access((gen + "/dpnav/v1/dpnav_pb2_grpc.py").c_str(), R_OK) != 0) {
-    GTEST_SKIP() << "no Python stubs (needs python3-grpcio and grpc_python_plugin; build the "
-                    "dpnav_python_stubs target)";
+    return "";
   }
+  return python;
+}
+
+constexpr char kNoStubs[] =
+    "no Python stubs (needs python3-grpcio and grpc_python_plugin; build the "
+    "dpnav_python_stubs target)";
+
+TEST(PythonExampleTest, FleetManagerRegistersAndPlansForEveryRobot) {
+  const std::string python = PythonWithStubs();
+  const std::string gen = BinaryPath("client/python/gen");
+  if (python.empty()) GTEST_SKIP() << kNoStubs;
   auto started = dpnav::testing::StartLoopbackServer();
   ASSERT_NE(started, nullptr);
   server::Server& server = *started;
@@ -57,6 +75,86 @@ TEST(PythonExampleTest, FleetManagerRegistersAndPlansForEveryRobot) {
                   SourcePath("examples/maps/warehouse.scen")});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("fleet_manager: error"), std::string::npos) << r.err;
+}
+
+// A door of the warehouse's long wall closes: the example watches the map,
+// blocks the door in an update, and replans exactly the robots whose paths
+// went through it (found here by brute force on the edited world).
+TEST(PythonExampleTest, FleetManagerReplansTheRobotsAnUpdateBreaks) {
+  const std::string python = PythonWithStubs();
+  const std::string gen = BinaryPath("client/python/gen");
+  if (python.empty()) GTEST_SKIP() << kNoStubs;
+  auto started = dpnav::testing::StartLoopbackServer();
+  ASSERT_NE(started, nullptr);
+  server::Server& server = *started;
+  const Box door{{13900, 6600}, {14300, 7600}};
+  constexpr int kRobots = 7;
+  auto r = RunCommand({"/usr/bin/env", "PYTHONPATH=" + gen, python,
+                       SourcePath("client/python/fleet_manager.py"), "--target", server.address(),
+                       "--map", SourcePath("examples/maps/warehouse.json"), "--tasks",
+                       SourcePath("examples/maps/warehouse.scen"), "--robots",
+                       absl::StrCat(kRobots), "--close", "13900,6600,14300,7600"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+
+  // The same plans on the base map, and the edited world built here.
+  auto world = map_io::ReadMapFile(SourcePath("examples/maps/warehouse.json"));
+  ASSERT_TRUE(world.ok()) << world.status();
+  Map edited = *world;
+  std::get<RectWorld>(edited).obstacles.push_back(door);
+  auto queries = map_io::ParseScenario(ReadWholeFile(SourcePath("examples/maps/warehouse.scen")));
+  ASSERT_TRUE(queries.ok()) << queries.status();
+  ASSERT_GE(queries->size(), static_cast<size_t>(kRobots));
+  auto client = Client::Create(dpnav::testing::TargetOptions(server.address()));
+  ASSERT_TRUE(client.ok());
+  auto maps = (*client)->ListMaps();
+  ASSERT_TRUE(maps.ok());
+  ASSERT_EQ(maps->maps_size(), 2) << "the base and its version";
+  std::string base_id, version_id;
+  for (const auto& m : maps->maps()) (m.info().version() > 0 ? version_id : base_id) = m.map_id();
+  ASSERT_FALSE(base_id.empty());
+  ASSERT_FALSE(version_id.empty());
+
+  std::set<int> expected_broken;
+  for (int robot = 0; robot < kRobots; ++robot) {
+    v1::PlanPathRequest request;
+    request.set_map_id(base_id);
+    const auto& q = (*queries)[static_cast<size_t>(robot)];
+    request.mutable_start()->set_x(q.start.x());
+    request.mutable_start()->set_y(q.start.y());
+    request.mutable_goal()->set_x(q.goal.x());
+    request.mutable_goal()->set_y(q.goal.y());
+    auto plan = (*client)->PlanPath(request);
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    Polyline path;
+    for (const auto& p : plan->path()) path.push_back({p.x(), p.y()});
+    if (!dpnav::testing::IsValidPath(edited, path).ok()) expected_broken.insert(robot);
+    // Every robot still has a valid path on the version.
+    request.set_map_id(version_id);
+    plan = (*client)->PlanPath(request);
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    path.clear();
+    for (const auto& p : plan->path()) path.push_back({p.x(), p.y()});
+    EXPECT_TRUE(dpnav::testing::IsValidPath(edited, path).ok()) << "robot " << robot;
+  }
+  ASSERT_FALSE(expected_broken.empty()) << "the door is on no robot's path: a weak test";
+
+  std::vector<std::string> lines = absl::StrSplit(r.out, '\n', absl::SkipEmpty());
+  ASSERT_GE(lines.size(), static_cast<size_t>(kRobots) + 4) << r.out;
+  EXPECT_EQ(lines[kRobots + 1].rfind("update " + version_id + " (version 1 of " + base_id, 0), 0u)
+      << lines[kRobots + 1];
+  EXPECT_EQ(lines[kRobots + 2], "event NEW_VERSION " + version_id + " version 1");
+  std::vector<std::string> broken;
+  for (int robot : expected_broken) broken.push_back(absl::StrCat(robot));
+  EXPECT_EQ(lines[kRobots + 3], "broken robots: " + absl::StrJoin(broken, " "));
+  ASSERT_EQ(lines.size(), static_cast<size_t>(kRobots) + 4 + expected_broken.size()) << r.out;
+  size_t i = static_cast<size_t>(kRobots) + 4;
+  for (int robot : expected_broken) {
+    EXPECT_EQ(
+        lines[i].rfind(absl::StrCat("robot ", robot, ": replanned on ", version_id, ": OK"), 0), 0u)
+        << lines[i];
+    EXPECT_NE(lines[i].find(", valid"), std::string::npos) << lines[i];
+    ++i;
+  }
 }
 
 }  // namespace
