@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "core/planning/internal/visibility_grid.h"
+#include "core/planning/internal/visibility_sweep.h"
 #include "core/planning/internal/visibility_tangent.h"
 
 namespace dpnav {
@@ -203,6 +206,18 @@ struct RecentBlockers {
   }
 };
 
+// The lattice points strictly between (xa, ya) and b are free vertices (no
+// pinch, not surrounded).
+bool LatticePointsFree(const planning_internal::PaddedGrid& grid, int xa, int ya,
+                       std::pair<int, int> b) {
+  const int dx = b.first - xa, dy = b.second - ya;
+  const int g = std::gcd(std::abs(dx), std::abs(dy));
+  for (int k = 1; k < g; ++k) {
+    if (!grid.VertexFree(xa + k * (dx / g), ya + k * (dy / g))) return false;
+  }
+  return true;
+}
+
 // The visible, tangent pairs of grid nodes. Each grid node has exactly one
 // tangent quadrant k, and planning_internal::Taut allows a pair (a below b, or left of
 // it in the same row) only in these cases (u = b - a):
@@ -210,16 +225,17 @@ struct RecentBlockers {
 //   dx = 0 < dy: k_a in {0, 1}, k_b in {2, 3};
 //   dy = 0 < dx: k_a in {0, 3}, k_b in {1, 2}.
 // So the candidates are enumerated from row and column lists instead of
-// testing all n^2 / 2 pairs. Most candidates are blocked, and the cell that
-// blocked one often blocks the next (neighbours in a row), so a few recent
-// blockers are tried (an exact integer test) before walking a segment.
+// testing all n^2 / 2 pairs: the diagonal ones by a row sweep from each node
+// (internal/visibility_sweep.h), which meets only the obstacles in view. On
+// rows and columns most candidates are blocked, and the cell that blocked
+// one often blocks the next, so a few recent blockers are tried (an exact
+// integer test) before walking a segment.
 template <typename AddPair>
 absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
                        const std::vector<std::pair<int, int>>& lattice,
                        const std::vector<uint8_t>& quads, const StopCondition& stop,
                        AddPair&& add_pair) {
   const uint32_t n = static_cast<uint32_t>(lattice.size());
-  const int rows = grid.height() + 1;
   const GridIndex idx = IndexGrid(grid, lattice, quads);
   const std::vector<int>& kind = idx.kind;
   const auto& fam = idx.fam;
@@ -229,6 +245,7 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
   const std::vector<uint32_t>& col = idx.col;
   const std::vector<uint32_t>& col_pos = idx.col_pos;
 
+  planning_internal::UpwardSweep sweep(grid, lattice);
   RecentBlockers blockers;
   int xa = 0, ya = 0;
   uint32_t a = 0;
@@ -247,23 +264,18 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
     ya = lattice[a].second;
     const int ka = kind[a];
     const int f = ka & 1;
-    blockers.size = 0;
-    // Diagonal pairs: rows above, left of a (family 0) or right of it (family 1).
-    const std::vector<uint32_t>& ids = fam[f];
-    for (int y = ya + 1; y < rows; ++y) {
-      const uint32_t lo = fam_row[f][y], hi = fam_row[f][y + 1];
-      if (f == 0) {
-        for (uint32_t k = lo; k < hi && lattice[ids[k]].first < xa; ++k) {
-          if (absl::Status s = try_pair(ids[k]); !s.ok()) return s;
-        }
-      } else {
-        const uint32_t* first =
-            std::upper_bound(ids.data() + lo, ids.data() + hi, xa,
-                             [&](int x, uint32_t v) { return x < lattice[v].first; });
-        for (const uint32_t* it = first; it != ids.data() + hi; ++it) {
-          if (absl::Status s = try_pair(*it); !s.ok()) return s;
-        }
-      }
+    // Diagonal pairs: rows above, left of a (family 0) or right of it
+    // (family 1), by the sweep; the pairs it leaves cross no blocked cell
+    // interior, so only their lattice points on the way remain to be tested.
+    if (absl::Status s = sweep.ForUnshaded(xa, ya, f == 1, fam[f], fam_row[f],
+                                           [&](uint32_t b) -> absl::Status {
+                                             if (!LatticePointsFree(grid, xa, ya, lattice[b])) {
+                                               return absl::OkStatus();
+                                             }
+                                             return add_pair(a, b);
+                                           });
+        !s.ok()) {
+      return s;
     }
     // The same row, to the right.
     if (ka == 0 || ka == 3) {
