@@ -195,6 +195,7 @@ std::vector<size_t> QueryIndices(size_t n, size_t limit, bool spread) {
 
 struct Tally {
   int queries = 0, found = 0, invalid = 0, below_optimum = 0;
+  int exact = 0, exact_above_optimum = 0;  // PlanResult::exact, and wrongly so.
   double sum = 0, max = 0;
   std::vector<double> us;
 };
@@ -203,6 +204,31 @@ double Percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+}
+
+// The file's table rows, one per planner (stdout), and how many paths each
+// planner claimed exact (stderr).
+void PrintTallies(const std::string& name, const QualityArgs& args,
+                  const std::vector<Tally>& tally) {
+  double vis_median = 0;
+  for (size_t p = 0; p < args.planners.size(); ++p) {
+    if (args.planners[p] == PlannerKind::kVisibility) vis_median = Percentile(tally[p].us, 0.5);
+  }
+  for (size_t p = 0; p < args.planners.size(); ++p) {
+    const Tally& t = tally[p];
+    const double median = Percentile(t.us, 0.5);
+    std::printf("| %s | %s | %d | %d | %d | %.5f | %.4f | %.1f | %.1f | %s |\n", name.c_str(),
+                std::string(PlannerKindName(args.planners[p])).c_str(), t.queries, t.found,
+                t.invalid + t.below_optimum, t.found > 0 ? t.sum / t.found : 0.0, t.max, median,
+                Percentile(t.us, 0.99),
+                vis_median > 0 ? (std::to_string(median / vis_median).substr(0, 5)).c_str() : "-");
+  }
+  std::fflush(stdout);
+  for (size_t p = 0; p < args.planners.size(); ++p) {
+    std::fprintf(stderr, "%s: %s claimed exact on %d of %d paths, %d of them above the optimum\n",
+                 name.c_str(), std::string(PlannerKindName(args.planners[p])).c_str(),
+                 tally[p].exact, tally[p].found, tally[p].exact_above_optimum);
+  }
 }
 
 // One scenario file: all planners, query by query. Returns false when the
@@ -261,31 +287,20 @@ bool QualityFile(const std::string& name, const std::string& map_path, const std
       t.us.push_back(fastest);
       if (!r.ok()) continue;
       ++t.found;
+      t.exact += r.exact;
       if (r.path.front() != s || r.path.back() != g || !pm.checker().PathFree(r.path)) {
         ++t.invalid;
       }
       if (best > 0) {
         const double ratio = r.length / best;
         if (ratio < 1 - 1e-7) ++t.below_optimum;
+        if (r.exact && ratio > 1 + 1e-7) ++t.exact_above_optimum;
         t.sum += ratio;
         t.max = std::max(t.max, ratio);
       }
     }
   }
-  double vis_median = 0;
-  for (size_t p = 0; p < args.planners.size(); ++p) {
-    if (args.planners[p] == PlannerKind::kVisibility) vis_median = Percentile(tally[p].us, 0.5);
-  }
-  for (size_t p = 0; p < args.planners.size(); ++p) {
-    const Tally& t = tally[p];
-    const double median = Percentile(t.us, 0.5);
-    std::printf("| %s | %s | %d | %d | %d | %.5f | %.4f | %.1f | %.1f | %s |\n", name.c_str(),
-                std::string(PlannerKindName(args.planners[p])).c_str(), t.queries, t.found,
-                t.invalid + t.below_optimum, t.found > 0 ? t.sum / t.found : 0.0, t.max, median,
-                Percentile(t.us, 0.99),
-                vis_median > 0 ? (std::to_string(median / vis_median).substr(0, 5)).c_str() : "-");
-  }
-  std::fflush(stdout);
+  PrintTallies(name, args, tally);
   const PrepareStats st = pm.stats();  // prepare_ms includes the corner graph once built.
   std::fprintf(stderr,
                "%s: prepare %.1f ms without the visibility graph, visibility graph %.1f ms\n",

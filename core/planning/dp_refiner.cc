@@ -182,11 +182,12 @@ PlanOutcome RefineDp(const Polyline& initial, const CollisionChecker& checker,
 
 PlanOutcome RefineDpPlus(const Polyline& initial, const CollisionChecker& checker,
                          const DpOptions& options, const StopCondition& stop, Polyline* out,
-                         PlanCounters* counters, const VisibilityGraph* visibility) {
+                         PlanCounters* counters, const VisibilityGraph* visibility, bool* exact) {
+  if (exact != nullptr) *exact = false;
   if (planning_internal::ObstacleView(checker).supported()) {
     return planning_internal::RefinePlus(initial, checker, options,
                                          planning_internal::DpPlusTuning(), stop, out, counters,
-                                         visibility);
+                                         visibility, exact);
   }
   // A map kind without corner access: the paper's DP, coarse to fine.
   Polyline path = Dedup(initial);

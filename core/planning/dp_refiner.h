@@ -30,10 +30,12 @@ PlanOutcome RefineDp(const Polyline& initial, const CollisionChecker& checker,
 // With `visibility` (the map's prepared visibility graph, see
 // PreparedMap::refinement_visibility) the corner search is the exact search
 // over that graph, bounded by the taut length: the result is then the exact
-// shortest path.
+// shortest path. *exact (when given) says whether the result was proven the
+// exact shortest path (the graph's search settled it, or it is straight).
 PlanOutcome RefineDpPlus(const Polyline& initial, const CollisionChecker& checker,
                          const DpOptions& options, const StopCondition& stop, Polyline* out,
-                         PlanCounters* counters, const VisibilityGraph* visibility = nullptr);
+                         PlanCounters* counters, const VisibilityGraph* visibility = nullptr,
+                         bool* exact = nullptr);
 
 }  // namespace dpnav
 

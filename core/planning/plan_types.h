@@ -81,6 +81,10 @@ struct PlanResult {
   // The skeleton had no path (a passage narrower than the raster) and the
   // exact visibility graph supplied the initial path.
   bool visibility_fallback = false;
+  // The path was proven the exact shortest one (the visibility planner;
+  // dp_plus when it refined over the map's corner graph, or went straight).
+  // False says only that no proof was made.
+  bool exact = false;
   Vec2 goal_used{0, 0};
   double search_us = 0;  // Graph search (skeleton or visibility).
   double refine_us = 0;  // DP refinement.

@@ -37,6 +37,7 @@ PlanOutcome SearchVisibility(const PreparedMap& map, const Vec2& start, const Ve
   if (!vis.ok()) return Unavailable(vis.status(), result);
   const PlanOutcome outcome =
       (*vis)->ShortestPath(start, goal, map.checker(), stop, initial, &result->counters);
+  result->exact = outcome == PlanOutcome::kOk;
   result->counters.graph_vertices = (*vis)->num_nodes();
   result->counters.graph_arcs = (*vis)->num_edges();
   return outcome;
@@ -77,7 +78,8 @@ PlanOutcome RunRefineDpPlus(const PreparedMap& map, const Polyline& initial, con
                             const StopCondition& stop, PlanResult* result) {
   auto vis = map.refinement_visibility(stop);
   if (!vis.ok()) return Unavailable(vis.status(), result);
-  return RefineDpPlus(initial, map.checker(), dp, stop, &result->path, &result->counters, *vis);
+  return RefineDpPlus(initial, map.checker(), dp, stop, &result->path, &result->counters, *vis,
+                      &result->exact);
 }
 
 // In PlannerKind order (GetPlannerInfo indexes it). The paper's W = 3; the

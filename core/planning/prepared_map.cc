@@ -153,8 +153,11 @@ size_t ConvexCorners(const Map& map) {
 
 absl::StatusOr<const VisibilityGraph*> PreparedMap::refinement_visibility(
     const StopCondition& stop) const {
+  if (const VisibilityGraph* built = visibility_if_built()) return built;
   absl::call_once(corners_once_, [this] { convex_corners_ = ConvexCorners(map_); });
-  if (convex_corners_ > kRefinementCorners) return nullptr;
+  const size_t limit =
+      std::holds_alternative<OccupancyGrid>(map_) ? VisibilityGraph::kMaxNodes : kRefinementCorners;
+  if (convex_corners_ > limit) return nullptr;
   auto graph = visibility(stop);
   if (graph.ok()) return graph;
   const absl::StatusCode code = graph.status().code();

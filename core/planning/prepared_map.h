@@ -94,11 +94,14 @@ class PreparedMap {
   bool visibility_built() const;
   // The graph once built, else nullptr; never builds.
   const VisibilityGraph* visibility_if_built() const;
-  // The visibility graph for dp_plus's corner search: visibility(stop), when
-  // the map has at most kRefinementCorners convex corners (counted once,
-  // before any build); nullptr for larger maps, whose graph takes seconds to
-  // build, and for a graph over its limits (dp_plus then searches the corners
-  // per query). Fails only when `stop` fires during the build.
+  // The visibility graph for dp_plus's corner search: the graph when it is
+  // built already (by any caller), else visibility(stop) when its build is
+  // cheap enough to make: grids (built by a sweep from each corner) up to
+  // VisibilityGraph's own limits, rectangle worlds (tested pair by pair) up
+  // to kRefinementCorners corners (counted once, before any build). nullptr
+  // otherwise, and for a graph over its limits (dp_plus then searches the
+  // corners per query, and its result does not claim to be exact). Fails
+  // only when `stop` fires during the build.
   static constexpr size_t kRefinementCorners = 8000;
   absl::StatusOr<const VisibilityGraph*> refinement_visibility(
       const StopCondition& stop = {}) const;

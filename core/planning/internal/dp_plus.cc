@@ -4,8 +4,8 @@
 // 2. Global: the skeleton often passes the wrong side of an obstacle, or
 //    misses a gap narrower than its raster. Every shorter path bends only at
 //    convex corners inside the ellipse |s - q| + |q - g| < L (L the taut
-//    length). With the map's prepared visibility graph (maps of up to
-//    PreparedMap::kRefinementCorners corners) an A* over its edges, pruned
+//    length). With the map's prepared visibility graph (see
+//    PreparedMap::refinement_visibility) an A* over its edges, pruned
 //    to that ellipse (dp_vis.h), finds the shortest such path or proves
 //    that the taut one is the shortest: the result is exact. Without it, a
 //    lazy A* over the ellipse's corners (dp_corridor.h) does the same when
@@ -81,11 +81,17 @@ class Refiner {
     }
   }
 
+  // Whether Run's result was proven the shortest path (see RefineDpPlus).
+  bool exact() const { return exact_; }
+
   PlanOutcome Run(const Polyline& initial, const StopCondition& stop, Polyline* out) {
     Polyline path = Dedup(initial);
     *out = path;
     if (StopReason why = stop.Check(); why != StopReason::kNone) return FromStop(why);
-    if (path.size() <= 2) return PlanOutcome::kOk;
+    if (path.size() <= 2) {
+      exact_ = true;  // Straight.
+      return PlanOutcome::kOk;
+    }
     const Vec2 s = path.front(), g = path.back();
 
     FocusOn(path);
@@ -101,12 +107,14 @@ class Refiner {
     }
     double length = PathLength(best);
     *out = best;
+    exact_ = length <= (g - s).norm() * (1 + 1e-12);  // Straight, to rounding.
 
     // 2. With the map's visibility graph: the exact bounded search over it.
     if (visibility_ != nullptr && length > (g - s).norm() * (1 + 1e-12)) {
       PlanOutcome outcome = PlanOutcome::kOk;
       if (SearchVisibility(s, g, length, stop, &best, &outcome)) {
         *out = Dedup(best);
+        exact_ = outcome == PlanOutcome::kOk;
         return outcome;
       }
     }
@@ -244,6 +252,7 @@ class Refiner {
   uint64_t checks_ = 0;
   uint64_t iterations_ = 0;
   StopReason stopped_ = StopReason::kNone;
+  bool exact_ = false;
 };
 
 }  // namespace
@@ -251,9 +260,11 @@ class Refiner {
 PlanOutcome RefinePlus(const Polyline& initial, const CollisionChecker& checker,
                        const DpOptions& options, const DpPlusTuning& tuning,
                        const StopCondition& stop, Polyline* out, PlanCounters* counters,
-                       const VisibilityGraph* visibility) {
+                       const VisibilityGraph* visibility, bool* exact) {
   Refiner refiner(checker, options, tuning, counters, visibility);
-  return refiner.Run(initial, stop, out);
+  const PlanOutcome outcome = refiner.Run(initial, stop, out);
+  if (exact != nullptr) *exact = outcome == PlanOutcome::kOk && refiner.exact();
+  return outcome;
 }
 
 }  // namespace dpnav::planning_internal

@@ -40,7 +40,7 @@ struct DpPlusTuning {
 PlanOutcome RefinePlus(const Polyline& initial, const CollisionChecker& checker,
                        const DpOptions& options, const DpPlusTuning& tuning,
                        const StopCondition& stop, Polyline* out, PlanCounters* counters,
-                       const VisibilityGraph* visibility = nullptr);
+                       const VisibilityGraph* visibility = nullptr, bool* exact = nullptr);
 
 }  // namespace dpnav::planning_internal
 

@@ -426,26 +426,47 @@ TEST(RefineDpPlusTest, CancelledInTheGraphSearchStillGivesAFreePath) {
   EXPECT_LE(PathLength(out), PathLength(init) + 1e-9);
 }
 
-// Maps with more corners than PreparedMap::kRefinementCorners get no graph
-// for dp_plus (its build would take seconds); dp_plus still plans there.
-TEST(RefineDpPlusTest, LargeMapsPlanWithoutTheGraph) {
+// Grids get dp_plus's corner graph up to VisibilityGraph's own limits (it is
+// built by a sweep per corner); rectangle worlds with more than
+// PreparedMap::kRefinementCorners corners get none (their graph is built pair
+// by pair), and dp_plus still plans there, without claiming an exact result.
+TEST(RefineDpPlusTest, LargeRectWorldsPlanWithoutTheGraph) {
   OccupancyGrid big;
   big.width = big.height = 150;
   big.blocked.assign(static_cast<size_t>(big.width) * big.height, 0);
-  for (int j = 1; j < big.height; j += 3)
-    for (int i = 1; i < big.width; i += 3) big.blocked[static_cast<size_t>(j) * big.width + i] = 1;
-  auto prepared = PreparedMap::Create(big, PrepareOptions{});
-  ASSERT_TRUE(prepared.ok()) << prepared.status();
-  EXPECT_EQ((*prepared)->refinement_visibility().value_or(nullptr), nullptr);
-  EXPECT_FALSE((*prepared)->visibility_built());
+  RectWorld world{"dots", 150, 150, {}};
+  for (int j = 1; j < big.height; j += 3) {
+    for (int i = 1; i < big.width; i += 3) {
+      big.blocked[static_cast<size_t>(j) * big.width + i] = 1;
+      world.obstacles.push_back(Box{Vec2(i, j), Vec2(i + 1, j + 1)});
+    }
+  }
+  ASSERT_GT(4 * world.obstacles.size(), PreparedMap::kRefinementCorners);
   PlanRequest req;
   req.start = Vec2(0.5, 0.5);
   req.goal = Vec2(147.5, 96.5);
   req.planner = PlannerKind::kDpPlus;
+  ASSERT_FALSE(GridCollisionChecker(big).SegmentFree(req.start, req.goal));
+
+  auto grid = PreparedMap::Create(big, PrepareOptions{});
+  ASSERT_TRUE(grid.ok()) << grid.status();
+  EXPECT_NE((*grid)->refinement_visibility().value_or(nullptr), nullptr);
+  const PlanResult on_grid = Plan(**grid, req);
+  ASSERT_TRUE(on_grid.ok()) << on_grid.message;
+  EXPECT_TRUE(on_grid.exact);
+  EXPECT_TRUE(testing::IsValidPath((*grid)->map(), on_grid.path).ok());
+
+  auto prepared = PreparedMap::Create(world, PrepareOptions{});
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  EXPECT_EQ((*prepared)->refinement_visibility().value_or(nullptr), nullptr);
+  EXPECT_FALSE((*prepared)->visibility_built());
   const PlanResult r = Plan(**prepared, req);
   ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_FALSE(r.exact);
   EXPECT_TRUE(testing::IsValidPath((*prepared)->map(), r.path).ok());
   EXPECT_LE(r.length, r.initial_length + 1e-9);
+  // The same map as a grid: its exact optimum bounds dp_plus's result.
+  EXPECT_GE(r.length, on_grid.length - 1e-9);
 
   RectWorld small{"w", 10, 10, {Box{Vec2(4, 2), Vec2(6, 8)}}};
   auto prepared_small = PreparedMap::Create(small, PrepareOptions{});
