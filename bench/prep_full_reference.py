@@ -10,7 +10,10 @@ skimage: `skimage.morphology.skeletonize` of the same free space (the map's pass
 `--reps`. Benchmark-only dependency (Debian): python3-skimage; run with /usr/bin/python3.
 
   /usr/bin/python3 bench/prep_full_reference.py --dpnav build/client/cli/dpnav [--reps 5]
-      [--maps den520d AR0011SR ...] [--shared ../shared]
+      [--maps den520d AR0011SR ...] [--shared ../shared] [--baseline OTHER_DPNAV]
+
+--baseline: a second dpnav binary (e.g. an older build), prepared in the same loop (the two
+alternate, rep by rep); a second table gives its corner graph time beside --dpnav's, as a ratio.
 """
 
 import argparse
@@ -48,14 +51,27 @@ def scen_for(shared, name):
     return None
 
 
-def dpnav_prepare(dpnav, map_path, scen_path, reps):
-    runs = []
+def prepare_once(dpnav, map_path, scen_path):
+    p = subprocess.run([dpnav, "plan-batch", "--map", map_path, "--scen", scen_path,
+                        "--planner", "dp_plus", "--limit", "1"],
+                       capture_output=True, text=True, check=True)
+    return next(json.loads(l) for l in p.stderr.splitlines() if l.startswith("{"))
+
+
+def dpnav_prepare(dpnav, map_path, scen_path, reps, baseline=None):
+    """Medians for dpnav (and baseline, alternating with it rep by rep)."""
+    runs, base_runs = [], []
     for _ in range(reps):
-        p = subprocess.run([dpnav, "plan-batch", "--map", map_path, "--scen", scen_path,
-                            "--planner", "dp_plus", "--limit", "1"],
-                           capture_output=True, text=True, check=True)
-        info = next(json.loads(l) for l in p.stderr.splitlines() if l.startswith("{"))
-        runs.append(info)
+        if baseline:
+            base_runs.append(prepare_once(baseline, map_path, scen_path))
+        runs.append(prepare_once(dpnav, map_path, scen_path))
+    out = summarize(runs)
+    if baseline:
+        out["baseline"] = summarize(base_runs)
+    return out
+
+
+def summarize(runs):
     med = lambda f: statistics.median(f(r) for r in runs)
     return {
         "prepare_ms": med(lambda r: r["prepare_ms"]),
@@ -82,6 +98,7 @@ def main():
     ap.add_argument("--shared", default=os.environ.get("DPNAV_SHARED_DIR", "../shared"))
     ap.add_argument("--maps", nargs="*", default=DEFAULT_MAPS)
     ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--baseline", help="a second dpnav binary to compare the corner graph with")
     args = ap.parse_args()
     try:
         import skimage
@@ -94,13 +111,14 @@ def main():
           " | corner graph | skimage skeletonize | preparation / skimage | without corner graph"
           " / skimage | held B/cell (corner graph) |")
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    versus = []
     for name in args.maps:
         map_path = os.path.join(args.shared, "maps", "movingai", name + ".map")
         scen = scen_for(args.shared, name)
         if not os.path.exists(map_path) or scen is None:
             print(f"skipping {name}: not in {args.shared}", file=sys.stderr)
             continue
-        d = dpnav_prepare(args.dpnav, map_path, scen, args.reps)
+        d = dpnav_prepare(args.dpnav, map_path, scen, args.reps, args.baseline)
         free = read_movingai(map_path)
         sk = skimage_ms(free, args.reps)
         w, h = d["raster"]
@@ -112,6 +130,18 @@ def main():
               f"{d['prepare_ms'] / sk:.2f}x | {no_cg / sk:.2f}x | "
               f"{d['bytes_held'] / cells:.2f} ({d['corner_graph_bytes'] / cells:.2f}) |",
               flush=True)
+        if args.baseline:
+            b = d["baseline"]
+            versus.append((name, b["parts"]["corner_graph"], pa["corner_graph"], b["prepare_ms"],
+                           d["prepare_ms"]))
+    if versus:
+        print("\n| map | corner graph, baseline | corner graph | ratio | full preparation, "
+              "baseline | full preparation | ratio |")
+        print("|---|---:|---:|---:|---:|---:|---:|")
+        for name, bcg, cg, bp, p in versus:
+            ratio = f"{cg / bcg:.3f}" if bcg > 0 else "-"
+            print(f"| {name} | {bcg:.1f} | {cg:.1f} | {ratio} | {bp:.1f} | {p:.1f} | "
+                  f"{p / bp:.3f} |")
     return 0
 
 
