@@ -53,16 +53,26 @@ void UpwardSweep::Shade(int cy) {
   const std::pair<int, int>* last = runs_.data() + band_start_[cy + 1];
   if (r == last) return;
   const double bottom = cy - ya_, top = bottom + 1;
+  // The x-range of the band inside the closed cone of slopes [lo, hi],
+  // widened by a cell or two against rounding: no run outside it shadows
+  // a direction of [lo, hi].
+  auto x_range = [&](const Frac& flo, const Frac& fhi) {
+    const double lo = static_cast<double>(flo.num) / static_cast<double>(flo.den);
+    const double hi = static_cast<double>(fhi.num) / static_cast<double>(fhi.den);
+    return std::make_pair(static_cast<int>(xa_ + std::min(lo * bottom, lo * top)) - 2,
+                          static_cast<int>(xa_ + std::max(hi * bottom, hi * top)) + 2);
+  };
+  auto ends_by = [](int x) {
+    return [x](const std::pair<int, int>& run) { return run.second <= x; };
+  };
+  // No run meets the whole of V's range: nothing changes.
+  const auto [all_lo, all_hi] = x_range(v_.front().lo, v_.back().hi);
+  r = std::partition_point(r, last, ends_by(all_lo));
+  if (r == last || r->first >= all_hi) return;
   next_.clear();
   for (const Interval& iv : v_) {
-    const double lo = static_cast<double>(iv.lo.num) / static_cast<double>(iv.lo.den);
-    const double hi = static_cast<double>(iv.hi.num) / static_cast<double>(iv.hi.den);
-    // The x-range of the band inside the closed cone, widened by a cell or
-    // two against rounding: no run outside it shadows a direction of iv.
-    const int xl = static_cast<int>(xa_ + std::min(lo * bottom, lo * top)) - 2;
-    const int xh = static_cast<int>(xa_ + std::max(hi * bottom, hi * top)) + 2;
-    r = std::partition_point(r, last,
-                             [&](const std::pair<int, int>& run) { return run.second <= xl; });
+    const auto [xl, xh] = x_range(iv.lo, iv.hi);
+    r = std::partition_point(r, last, ends_by(xl));
     Frac cur = iv.lo;
     bool alive = true;
     for (const std::pair<int, int>* q = r; q != last && q->first < xh; ++q) {

@@ -90,6 +90,7 @@ absl::Status UpwardSweep::ForUnshaded(int xa, int ya, bool right, const std::vec
     const int64_t dy = y - ya;
     const uint32_t* row_first = ids.data() + row_offsets[y];
     const uint32_t* row_last = ids.data() + row_offsets[y + 1];
+    if (row_first == row_last) continue;  // No node of the family in this row.
     const uint32_t* it = row_first;
     for (const Interval& iv : v_) {
       it = FirstAtOrAfter(it, row_last, iv.lo, dy);
