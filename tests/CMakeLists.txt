@@ -70,6 +70,8 @@ find_package(EXPAT REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # render_test parses the SVG it renders with expat (Debian: libexpat1-dev).
 target_link_libraries(render_test PRIVATE EXPAT::EXPAT)
+# fleet_svg_test parses the animated fleet picture the same way.
+target_link_libraries(fleet_svg_test PRIVATE EXPAT::EXPAT)
 
 # Server and client tests: their owners set the libraries these link (see
 # server/CMakeLists.txt and client/CMakeLists.txt, which define the targets).
