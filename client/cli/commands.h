@@ -25,7 +25,7 @@ inline constexpr int kExitUsage = 2;  // Bad flags or arguments.
 int RunPlanBatch(int argc, char** argv);
 
 // dpnav plan-fleet --map FILE --scen FILE --agents N [--radius R] [--speed V]
-//   [--time-limit SECONDS] [--seed S] [--unknown-is-free]
+//   [--time-limit SECONDS] [--seed S] [--unknown-is-free] [--svg FILE]
 int RunPlanFleet(int argc, char** argv);
 // dpnav plan-tours --map FILE --tours FILE [--planner P] [--min-clearance C]
 //   [--robot-radius R] [--limit N] [--unknown-is-free]

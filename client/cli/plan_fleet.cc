@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -24,6 +25,7 @@
 #include "core/io/scenario.h"
 #include "core/planning/planner.h"
 #include "core/planning/prepared_map.h"
+#include "core/render/fleet_svg.h"
 
 namespace dpnav::cli {
 namespace {
@@ -41,6 +43,7 @@ const std::vector<FlagSpec>& Specs() {
       {"time-limit", "SECONDS", "planning time limit (default 30)"},
       {"seed", "S", "seed of the random priority orders (default 1)"},
       {"unknown-is-free", "", "ROS maps: unknown cells count as free (default: blocked)"},
+      {"svg", "FILE", "also write an animated SVG of the robots' timed paths"},
   };
   return *specs;
 }
@@ -48,7 +51,7 @@ const std::vector<FlagSpec>& Specs() {
 void PrintUsage(std::FILE* out) {
   std::fprintf(out,
                "usage: dpnav plan-fleet --map FILE --scen FILE --agents N [--radius R] "
-               "[--speed V] [--time-limit SECONDS] [--seed S] [--unknown-is-free]\n%s"
+               "[--speed V] [--time-limit SECONDS] [--seed S] [--unknown-is-free] [--svg FILE]\n%s"
                "stdout: one JSON line per robot, then a summary line; stderr: one JSON line "
                "of figures.\nexit: 0 when it ran (even if robots failed), 1 bad input, "
                "2 bad flags.\n",
@@ -71,6 +74,7 @@ struct FleetFlags {
   double time_limit_seconds = 0;
   int64_t seed = 0;
   bool unknown_is_free = false;
+  std::string svg_path;  // Empty: no picture.
 };
 
 // kExitOk and *out filled, or the exit code of the error it printed.
@@ -101,9 +105,15 @@ int CheckFlags(const ParsedFlags& flags, FleetFlags* out) {
   }
   auto seed = flags.GetInt("seed", 1);
   if (!seed.ok()) return PrintError(kName, seed.status().message(), kExitUsage);
-  *out = {
-      *std::move(map_path),        *std::move(scen_path), *agents, *radius, *speed, *limit, *seed,
-      flags.Has("unknown-is-free")};
+  *out = {*std::move(map_path),
+          *std::move(scen_path),
+          *agents,
+          *radius,
+          *speed,
+          *limit,
+          *seed,
+          flags.Has("unknown-is-free"),
+          flags.Get("svg").value_or("")};
   return kExitOk;
 }
 
@@ -207,6 +217,28 @@ void PrintFiguresLine(const Map& map, const FleetResult& result, const LowerBoun
   WriteJsonLine(stderr, info);
 }
 
+// The animated picture of the robots that have paths (core/render/fleet_svg.h).
+absl::Status WriteFleetSvg(const FleetFlags& f, const Map& map, const FleetResult& result) {
+  std::vector<FleetSvgRobot> robots;
+  for (const RobotPlan& p : result.robots) {
+    if (p.outcome != RobotOutcome::kOk) continue;
+    FleetSvgRobot r;
+    r.label = absl::StrCat("robot ", p.id);
+    for (const TimedPoint& q : p.path) {
+      r.points.push_back(q.p);
+      r.times.push_back(q.t);
+    }
+    r.radius = f.radius;
+    robots.push_back(std::move(r));
+  }
+  FleetSvgOptions options;
+  auto format = MapFormatFromPath(f.map_path);
+  options.y_axis = format.ok() && *format == MapFormat::kMovingAi ? YAxis::kDown : YAxis::kUp;
+  absl::StatusOr<std::string> svg = RenderFleetSvg(map, robots, options);
+  if (!svg.ok()) return svg.status();
+  return WriteFileBytes(f.svg_path, *svg);
+}
+
 }  // namespace
 
 int RunPlanFleet(int argc, char** argv) {
@@ -232,6 +264,11 @@ int RunPlanFleet(int argc, char** argv) {
   PrintRobotLines(input.robots, result);
   PrintSummaryLine(input.robots.size(), result, lb);
   PrintFiguresLine(input.loaded.map, result, lb);
+  if (!f.svg_path.empty()) {
+    if (absl::Status s = WriteFleetSvg(f, input.loaded.map, result); !s.ok()) {
+      return PrintError(kName, s, kExitError);
+    }
+  }
   std::fflush(stdout);
   if (std::ferror(stdout)) return PrintError(kName, "error writing stdout", kExitError);
   return kExitOk;
