@@ -8,6 +8,7 @@ if(DPNAV_BUILD_SERVER)
     src/client_names.cc
     src/client_options.cc
     src/client_plan_calls.cc
+    src/fleet_calls.cc
     src/map_file.cc
     src/orders.cc
     src/live_maps.cc)
@@ -30,7 +31,8 @@ add_subdirectory(cli)
 if(DPNAV_BUILD_SERVER AND TARGET dpnav)
   target_sources(dpnav PRIVATE cli_server/server_commands.cc cli_server/connection_flags.cc
                                cli_server/render_remote.cc cli_server/plan_order_flags.cc
-                               cli_server/live_map_commands.cc)
+                               cli_server/live_map_commands.cc
+                               cli_server/plan_fleet_remote.cc)
   target_compile_definitions(dpnav PRIVATE DPNAV_CLI_WITH_SERVER=1)
   target_link_libraries(dpnav PRIVATE dpnav_client)
 endif()

@@ -16,6 +16,7 @@ endif()
 add_library(dpnav_server_lib STATIC
   bearer_auth.cc
   byte_size.cc
+  fleet_service.cc
   map_codec.cc
   map_registry.cc
   map_store.cc
@@ -30,6 +31,7 @@ add_library(dpnav_server_lib STATIC
   request_recorder.cc
   reflection_v1.cc
   request_validation.cc
+  reservations.cc
   server.cc
   status_mapping.cc
   untrusted_text.cc
@@ -38,7 +40,7 @@ target_include_directories(dpnav_server_lib PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_options(dpnav_server_lib PRIVATE ${DPNAV_WARNINGS})
 target_link_libraries(dpnav_server_lib
-  PUBLIC dpnav_planning dpnav_map_io dpnav_render dpnav_grpc dpnav_proto gRPC::grpc++ gRPC::grpc++_reflection
+  PUBLIC dpnav_planning dpnav_fleet dpnav_map_io dpnav_render dpnav_grpc dpnav_proto gRPC::grpc++ gRPC::grpc++_reflection
          spdlog::spdlog absl::flags absl::flags_parse absl::flags_usage
          absl::flags_reflection absl::status absl::statusor absl::strings
          absl::synchronization absl::time absl::flat_hash_map

@@ -15,6 +15,7 @@
 #include "server/planner_call.h"
 #include "server/render_handler.h"
 #include "server/request_validation.h"
+#include "server/reservations.h"
 #include "server/status_mapping.h"
 #include "server/untrusted_text.h"
 #include "spdlog/spdlog.h"
@@ -116,7 +117,8 @@ PlannerService::PlannerService(Deps deps)
       plan_paths_messages_(
           std::make_unique<ArenaAllocator<v1::PlanPathsRequest, v1::PlanPathsResponse>>()),
       deps_(std::move(deps)),
-      auth_(deps_.auth_token) {
+      auth_(deps_.auth_token),
+      reservations_(std::make_unique<ReservationBook>()) {
   SetMessageAllocatorFor_PlanPath(plan_path_messages_.get());
   SetMessageAllocatorFor_PlanPaths(plan_paths_messages_.get());
 }
@@ -171,8 +173,10 @@ grpc::ServerUnaryReactor* PlannerService::PlanPath(grpc::CallbackServerContext* 
                                                    v1::PlanPathResponse* response) {
   auto* call = new Call(this, "PlanPath", ctx);
   if (deps_.recorder != nullptr) deps_.recorder->Record(*request, call->arrival());
-  grpc::Status s = Admit(*ctx, /*mutating=*/false);
+  // A reservation changes the server's state: it needs the token.
+  grpc::Status s = Admit(*ctx, /*mutating=*/request->has_reserve());
   if (s.ok()) s = ToGrpcStatus(CheckPlanPath(*request));
+  if (s.ok() && request->has_reserve()) s = ToGrpcStatus(CheckReserve(*request, NowUnixMs()));
   if (!s.ok()) {
     call->Reply(s);
     return call;
@@ -288,6 +292,10 @@ void PlannerService::RunPlanJob(Call* call, const PlanJob& job) {
 
 void PlannerService::RunPlanPath(Call* call, const v1::PlanPathRequest* request,
                                  v1::PlanPathResponse* response) {
+  if (request->has_reserve()) {  // Around the map's reservations: server/reservations.cc.
+    return call->Reply(ReservePathJob(*reservations_, *deps_.registry, deps_.metrics, *request,
+                                      call->Stop(), call->arrival(), response));
+  }
   if (HasOrderFields(*request)) {  // Waypoints, headings, times: server/plan_orders.cc.
     const int64_t queue_us = absl::ToInt64Microseconds(absl::Now() - call->arrival());
     const StopCondition stop = call->Stop();

@@ -33,6 +33,7 @@
 namespace dpnav::server {
 
 class MapWatchHub;
+class ReservationBook;
 
 struct ServiceLimits {
   int max_batch = 1000;             // PlanPaths queries per call.
@@ -103,6 +104,15 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
   // A stream fed by deps_.watch (server/map_watch.h); never blocks.
   grpc::ServerWriteReactor<v1::WatchMapEvent>* WatchMap(
       grpc::CallbackServerContext* ctx, const v1::WatchMapRequest* request) override;
+  // On the planning pool; the work is server/fleet_service.h.
+  grpc::ServerUnaryReactor* PlanFleet(grpc::CallbackServerContext* ctx,
+                                      const v1::PlanFleetRequest* request,
+                                      v1::PlanFleetResponse* response) override;
+  // Ends a reservation (server/reservations.h); on the RPC thread (a map
+  // lookup under one mutex).
+  grpc::ServerUnaryReactor* ReleasePath(grpc::CallbackServerContext* ctx,
+                                        const v1::ReleasePathRequest* request,
+                                        v1::ReleasePathResponse* response) override;
 
  private:
   class Call;
@@ -144,6 +154,8 @@ class PlannerService final : public v1::PathPlanner::CallbackService {
 
   Deps deps_;
   BearerAuth auth_;
+  // PlanPath's `reserve` paths, per map id (server/reservations.h).
+  std::unique_ptr<ReservationBook> reservations_;
   std::atomic<State> state_{State::kStarting};
   std::atomic<int> calls_in_flight_{0};
 };

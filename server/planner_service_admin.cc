@@ -9,6 +9,7 @@
 #include "server/planner_call.h"
 #include "server/planner_service.h"
 #include "server/request_validation.h"
+#include "server/reservations.h"
 #include "server/status_mapping.h"
 #include "server/untrusted_text.h"
 #include "spdlog/spdlog.h"
@@ -141,6 +142,11 @@ grpc::ServerUnaryReactor* PlannerService::UpdateMap(grpc::CallbackServerContext*
     response->set_map_id(m.id);
     response->set_already_registered(updated->already_registered);
     ToProtoInfo(m, response->mutable_info());
+    // The reservations the new version breaks (server/reservations.h).
+    auto broken =
+        BrokenReservations(*reservations_, *deps_.registry, request->map_id(), m.id, call->Stop());
+    if (!broken.ok()) return call->Reply(ToGrpcStatus(broken.status()));
+    for (std::string& id : *broken) response->add_broken_reservations(std::move(id));
     call->Reply(grpc::Status::OK);
   });
   return call;

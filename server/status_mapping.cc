@@ -114,6 +114,36 @@ grpc::Status OutcomeRpcStatus(PlanOutcome outcome, absl::string_view message) {
   return grpc::Status(row->rpc, std::string(message));
 }
 
+namespace {
+
+struct FleetOutcomeRow {
+  RobotOutcome core;
+  v1::FleetOutcome proto;
+};
+
+constexpr FleetOutcomeRow kFleetOutcomes[] = {
+    {RobotOutcome::kOk, v1::FLEET_OUTCOME_OK},
+    {RobotOutcome::kInvalidArgument, v1::FLEET_OUTCOME_INVALID_ARGUMENT},
+    {RobotOutcome::kStartOutsideMap, v1::FLEET_OUTCOME_START_OUTSIDE_MAP},
+    {RobotOutcome::kGoalOutsideMap, v1::FLEET_OUTCOME_GOAL_OUTSIDE_MAP},
+    {RobotOutcome::kStartOccupied, v1::FLEET_OUTCOME_START_OCCUPIED},
+    {RobotOutcome::kGoalOccupied, v1::FLEET_OUTCOME_GOAL_OCCUPIED},
+    {RobotOutcome::kNoPath, v1::FLEET_OUTCOME_NO_PATH},
+    {RobotOutcome::kNoConflictFreePath, v1::FLEET_OUTCOME_NO_CONFLICT_FREE_PATH},
+    {RobotOutcome::kNotPlanned, v1::FLEET_OUTCOME_NOT_PLANNED},
+    {RobotOutcome::kDeadlineExceeded, v1::FLEET_OUTCOME_DEADLINE_EXCEEDED},
+    {RobotOutcome::kCancelled, v1::FLEET_OUTCOME_CANCELLED},
+};
+
+}  // namespace
+
+v1::FleetOutcome ToProtoFleetOutcome(RobotOutcome outcome) {
+  for (const FleetOutcomeRow& row : kFleetOutcomes) {
+    if (row.core == outcome) return row.proto;
+  }
+  return v1::FLEET_OUTCOME_UNSPECIFIED;
+}
+
 v1::Planner ToProtoPlanner(PlannerKind kind) {
   for (const PlannerRow& row : kPlanners) {
     if (row.core == kind) return row.proto;

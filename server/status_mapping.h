@@ -12,6 +12,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
+#include "core/fleet/fleet.h"
 #include "core/planning/plan_types.h"
 #include "dpnav/v1/dpnav.pb.h"
 #include "grpcpp/support/status.h"
@@ -33,6 +34,10 @@ grpc::Status OutcomeRpcStatus(PlanOutcome outcome, absl::string_view message);
 
 // True when `outcome` is reported as a gRPC error rather than in the enum.
 bool OutcomeIsRpcError(PlanOutcome outcome);
+
+// A fleet robot's outcome as the proto enum (PlanFleet answers every robot's
+// outcome in the response; only a cancelled call is an RPC error).
+v1::FleetOutcome ToProtoFleetOutcome(RobotOutcome outcome);
 
 // The planner kinds on the wire: PLANNER_UNSPECIFIED is the default planner
 // (dp_plus); nullopt for a number no planner has.

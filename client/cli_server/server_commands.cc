@@ -8,6 +8,7 @@
 //   dpnav --server ADDR health [--service NAME]
 //   dpnav --server ADDR render --map-id ID --from X,Y --to X,Y --out F.svg|F.png ...
 //   dpnav --server ADDR update|watch|validate ... (live maps: live_map_commands.h)
+//   dpnav --server ADDR plan-fleet --map-id ID --scen FILE --agents N ... (plan_fleet_remote.h)
 //
 // Connection flags (--tls-ca, --tls-cert, --tls-key, --tls-server-name,
 // --token, --deadline-ms) go before or after the command. Results go to
@@ -27,6 +28,7 @@
 #include "client/cli/commands.h"
 #include "client/cli_server/connection_flags.h"
 #include "client/cli_server/live_map_commands.h"
+#include "client/cli_server/plan_fleet_remote.h"
 #include "client/cli_server/plan_order_flags.h"
 #include "client/cli_server/render_remote.h"
 #include "dpnav/client.h"
@@ -230,6 +232,7 @@ const std::vector<ServerCommand>& Commands() {
       {"update", kUpdateArgs, 0, UpdateFlagSpecs(), RunUpdate},
       {"watch", kWatchArgs, 0, WatchFlagSpecs(), RunWatch},
       {"validate", kValidateArgs, 0, ValidateFlagSpecs(), RunValidate},
+      {"plan-fleet", kRemotePlanFleetArgs, 0, RemotePlanFleetFlagSpecs(), RunRemotePlanFleet},
   };
   return *kCommands;
 }
@@ -309,7 +312,7 @@ int RunServerCommand(int argc, char** argv) {
   if (k >= argc) {
     return PrintError(label,
                       "missing command (register, maps, get, delete, plan, health, render, update, "
-                      "watch, validate)",
+                      "watch, validate, plan-fleet)",
                       kExitUsage);
   }
   const std::string name = argv[k++];

@@ -42,7 +42,8 @@ using AsyncStub = Stub::async_interface;
 // but DeleteMap (deleting twice would turn a success into NOT_FOUND). The
 // same rule for the client's own reconnect attempt (Impl::ReconnectUntil).
 template <typename Req>
-constexpr bool kIdempotent = !std::is_same_v<Req, v1::DeleteMapRequest>;
+constexpr bool kIdempotent =
+    !std::is_same_v<Req, v1::DeleteMapRequest> && !std::is_same_v<Req, v1::ReleasePathRequest>;
 
 inline absl::Status ToAbsl(const grpc::Status& status) {
   if (status.ok()) return absl::OkStatus();
@@ -83,6 +84,8 @@ DPNAV_CLIENT_ADAPTERS(GetMap)
 DPNAV_CLIENT_ADAPTERS(DeleteMap)
 DPNAV_CLIENT_ADAPTERS(Ping)
 DPNAV_CLIENT_ADAPTERS(RenderPath)
+DPNAV_CLIENT_ADAPTERS(PlanFleet)
+DPNAV_CLIENT_ADAPTERS(ReleasePath)
 #undef DPNAV_CLIENT_ADAPTERS
 
 }  // namespace client_internal

@@ -22,9 +22,9 @@ constexpr char kServiceName[] = "dpnav.v1.PathPlanner";
 
 // The methods gRPC may retry (kRetryableCodes): all but DeleteMap (deleting
 // twice would turn a success into NOT_FOUND).
-constexpr const char* kIdempotentMethods[] = {"PlanPath", "PlanPaths", "ValidatePath",
-                                              "GetMap",   "ListMaps",  "RegisterMap",
-                                              "Ping",     "RenderPath"};
+constexpr const char* kIdempotentMethods[] = {"PlanPath", "PlanPaths",  "ValidatePath",
+                                              "GetMap",   "ListMaps",   "RegisterMap",
+                                              "Ping",     "RenderPath", "PlanFleet"};
 
 // UNAVAILABLE: no server, or one starting or going away. CANCELLED from the
 // server: a call that reached a server as it shut down but was never handed

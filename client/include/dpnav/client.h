@@ -175,6 +175,18 @@ class Client {
   // pictures: mind max_receive_message_bytes.
   absl::StatusOr<v1::RenderPathResponse> RenderPath(const v1::RenderPathRequest& request,
                                                     const CallOptions& call = {});
+  // Conflict-free timed paths for a fleet (dpnav.v1.PlanFleetRequest);
+  // retried like the idempotent calls, and re-registers a remembered map on
+  // NOT_FOUND. Without call.timeout the deadline is the request's time limit
+  // (0: the server's 10 s) plus 5 s, or default_deadline when longer
+  // (client/src/fleet_calls.cc).
+  absl::StatusOr<v1::PlanFleetResponse> PlanFleet(const v1::PlanFleetRequest& request,
+                                                  const CallOptions& call = {});
+  // Ends a reservation (a PlanPath with `reserve` answered its id). Not
+  // retried (a second release is NOT_FOUND), never re-registers.
+  absl::StatusOr<v1::ReleasePathResponse> ReleasePath(const std::string& map_id,
+                                                      const std::string& reservation_id,
+                                                      const CallOptions& call = {});
   // grpc.health.v1.Health/Check for `service` ("" = the whole server).
   absl::StatusOr<HealthStatus> CheckHealth(const std::string& service = "",
                                            const CallOptions& call = {});
@@ -198,6 +210,8 @@ class Client {
                  const CallOptions& call = {});
   void RenderPathAsync(v1::RenderPathRequest request, Callback<v1::RenderPathResponse> done,
                        const CallOptions& call = {});
+  void PlanFleetAsync(v1::PlanFleetRequest request, Callback<v1::PlanFleetResponse> done,
+                      const CallOptions& call = {});
 
   // Futures over the async calls (for code that prefers waiting on a handle).
   std::future<absl::StatusOr<v1::PlanPathResponse>> PlanPathFuture(v1::PlanPathRequest request,
