@@ -550,8 +550,9 @@ TEST(ClientOptionsTest, ServiceConfigRetriesIdempotentCallsOnly) {
     EXPECT_EQ(n["service"], "dpnav.v1.PathPlanner");
     methods.insert(n["method"]);
   }
-  EXPECT_EQ(methods, (std::set<std::string>{"PlanPath", "PlanPaths", "ValidatePath", "GetMap",
-                                            "ListMaps", "RegisterMap", "Ping", "RenderPath"}));
+  EXPECT_EQ(methods,
+            (std::set<std::string>{"PlanPath", "PlanPaths", "ValidatePath", "GetMap", "ListMaps",
+                                   "RegisterMap", "Ping", "RenderPath", "PlanFleet"}));
   const auto& retry = mc[0]["retryPolicy"];
   EXPECT_EQ(retry["maxAttempts"], 5);
   EXPECT_EQ(retry["retryableStatusCodes"],
