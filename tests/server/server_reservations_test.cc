@@ -204,6 +204,13 @@ TEST_F(ReservationsTest, BadInputGetsItsCode) {
   r = Reserve(id, P(1.5, 1.5), P(9.5, 1.5));
   r.add_waypoints()->mutable_position()->set_x(3);
   EXPECT_EQ(code(r), grpc::StatusCode::INVALID_ARGUMENT);
+  // The driving options of an order do not apply to a reserved timed path.
+  r = Reserve(id, P(1.5, 1.5), P(9.5, 1.5));
+  r.set_turning_radius(0.5);
+  EXPECT_EQ(code(r), grpc::StatusCode::INVALID_ARGUMENT);
+  r = Reserve(id, P(1.5, 1.5), P(9.5, 1.5));
+  r.set_min_clearance(0.2);
+  EXPECT_EQ(code(r), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(code(Reserve("m_0123456789abcdef0123456789abcdef", P(1.5, 1.5), P(9.5, 1.5))),
             grpc::StatusCode::NOT_FOUND);
   // A start in a wall is the robot's outcome, not a fault of the call.
