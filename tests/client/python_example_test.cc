@@ -97,11 +97,11 @@ TEST(PythonExampleTest, FleetManagerReplansTheRobotsAnUpdateBreaks) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
 
   // The same plans on the base map, and the edited world built here.
-  auto world = map_io::ReadMapFile(SourcePath("examples/maps/warehouse.json"));
+  auto world = ReadMapFile(SourcePath("examples/maps/warehouse.json"));
   ASSERT_TRUE(world.ok()) << world.status();
   Map edited = *world;
   std::get<RectWorld>(edited).obstacles.push_back(door);
-  auto queries = map_io::ParseScenario(ReadWholeFile(SourcePath("examples/maps/warehouse.scen")));
+  auto queries = ParseScenario(ReadWholeFile(SourcePath("examples/maps/warehouse.scen")));
   ASSERT_TRUE(queries.ok()) << queries.status();
   ASSERT_GE(queries->size(), static_cast<size_t>(kRobots));
   auto client = Client::Create(dpnav::testing::TargetOptions(server.address()));
@@ -110,7 +110,7 @@ TEST(PythonExampleTest, FleetManagerReplansTheRobotsAnUpdateBreaks) {
   ASSERT_TRUE(maps.ok());
   ASSERT_EQ(maps->maps_size(), 2) << "the base and its version";
   std::string base_id, version_id;
-  for (const auto& m : maps->maps()) (m.info().version() > 0 ? version_id : base_id) = m.map_id();
+  for (const auto& m : maps->maps()) (m.version() > 0 ? version_id : base_id) = m.map_id();
   ASSERT_FALSE(base_id.empty());
   ASSERT_FALSE(version_id.empty());
 
