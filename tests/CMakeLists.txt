@@ -13,9 +13,6 @@ function(dpnav_add_tests dir)
     target_compile_options(${name} PRIVATE ${DPNAV_WARNINGS})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE ${DPNAV_TEST_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
-    target_compile_definitions(${name} PRIVATE
-      DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      DPNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
     if(TARGET dpnav_tsan_shim)
       target_link_libraries(${name} PRIVATE dpnav_tsan_shim)
     endif()
@@ -54,7 +51,11 @@ add_library(dpnav_testing STATIC testing/test_support.cc testing/brute_force.cc
             testing/fleet_checker.cc)
 target_include_directories(dpnav_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dpnav_testing PRIVATE ${DPNAV_WARNINGS})
-target_compile_definitions(dpnav_testing PRIVATE DPNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The clone's and the build's paths reach this one file only (SourcePath and
+# BinaryPath): the tests themselves compile the same in every clone, so the
+# compiler cache serves them to a fresh clone in another folder.
+set_source_files_properties(testing/test_support.cc PROPERTIES COMPILE_DEFINITIONS
+  "DPNAV_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";DPNAV_BINARY_DIR=\"${PROJECT_BINARY_DIR}\"")
 target_link_libraries(dpnav_testing PUBLIC dpnav_planning dpnav_fleet dpnav_map_io GTest::gtest)
 
 # Tests mirror the libraries: tests/core/<folder>/ tests core/<folder>/ (and

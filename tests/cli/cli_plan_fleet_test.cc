@@ -18,6 +18,7 @@
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "testing/fleet_checker.h"
+#include "testing/test_support.h"
 
 namespace dpnav {
 namespace {
@@ -25,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;  // Keeps the keys in their printed order.
 
-const std::string kBinary = std::string(DPNAV_BINARY_DIR) + "/client/cli/dpnav";
+const std::string kBinary = dpnav::testing::BinaryPath("client/cli/dpnav");
 
 // A corridor with a bay near its right end (file rows: y down).
 constexpr char kMap[] =

@@ -29,8 +29,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using json = nlohmann::json;
 
-const std::string kBinary = std::string(DPNAV_BINARY_DIR) + "/client/cli/dpnav";
-const std::string kData = std::string(DPNAV_SOURCE_DIR) + "/tests/data/cli";
+const std::string kBinary = dpnav::testing::BinaryPath("client/cli/dpnav");
+const std::string kData = dpnav::testing::SourcePath("tests/data/cli");
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

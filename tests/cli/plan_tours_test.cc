@@ -17,6 +17,7 @@
 #include "absl/strings/str_split.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "testing/test_support.h"
 
 namespace dpnav {
 namespace {
@@ -24,8 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
-const std::string kBinary = std::string(DPNAV_BINARY_DIR) + "/client/cli/dpnav";
-const std::string kData = std::string(DPNAV_SOURCE_DIR) + "/tests/data/cli";
+const std::string kBinary = dpnav::testing::BinaryPath("client/cli/dpnav");
+const std::string kData = dpnav::testing::SourcePath("tests/data/cli");
 
 class Dir {
  public:

@@ -19,6 +19,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "testing/test_support.h"
 #include "tests/testing/param_name.h"
 #include "tests/testing/svg_check.h"
 
@@ -29,7 +30,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using json = nlohmann::json;
 
-const std::string kBinary = std::string(DPNAV_BINARY_DIR) + "/client/cli/dpnav";
+const std::string kBinary = dpnav::testing::BinaryPath("client/cli/dpnav");
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

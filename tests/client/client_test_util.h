@@ -28,15 +28,10 @@
 #include "dpnav/client.h"
 #include "gtest/gtest.h"
 #include "server/server.h"
+#include "testing/test_support.h"
 
 namespace dpnav::testing {
 
-inline std::string SourcePath(const std::string& rel) {
-  return std::string(DPNAV_SOURCE_DIR) + "/" + rel;
-}
-inline std::string BinaryPath(const std::string& rel) {
-  return std::string(DPNAV_BINARY_DIR) + "/" + rel;
-}
 inline std::string ServerBinary() { return BinaryPath("server/dpnav-server"); }
 inline std::string CliBinary() { return BinaryPath("client/cli/dpnav"); }
 inline std::string LoadtestBinary() { return BinaryPath("client/loadtest/dpnav-loadtest"); }

@@ -1,4 +1,4 @@
-// dpnav-server as a real process (DPNAV_BINARY_DIR/server/dpnav-server) on
+// dpnav-server as a real process (the build's server/dpnav-server) on
 // loopback: --help, configuration from the environment, bad flags, SIGTERM
 // drains and exits 0, and kill -9 loses no map whose registration was
 // answered OK.

@@ -31,6 +31,7 @@
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "server/server.h"
+#include "testing/test_support.h"
 
 namespace dpnav::server::testing {
 
@@ -295,7 +296,7 @@ inline std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-// A real dpnav-server process (DPNAV_BINARY_DIR/server/dpnav-server), its
+// A real dpnav-server process (BinaryPath("server/dpnav-server")), its
 // stderr in a log file, killed (SIGKILL) by the destructor if still running.
 class ServerProcess {
  public:
@@ -303,7 +304,7 @@ class ServerProcess {
                 const std::string& dir = TempDir("proc"))
       : port_file_(dir + "/port"), log_(dir + "/server.log") {
     fs::remove(port_file_);
-    std::vector<std::string> argv = {DPNAV_BINARY_DIR "/server/dpnav-server"};
+    std::vector<std::string> argv = {::dpnav::testing::BinaryPath("server/dpnav-server")};
     argv.insert(argv.end(), args.begin(), args.end());
     argv.push_back("--port-file=" + port_file_);
     // Everything allocated before fork(): only async-signal-safe calls in

@@ -5,6 +5,9 @@
 
 namespace dpnav::testing {
 
+std::string SourcePath(const std::string& rel) { return std::string(DPNAV_SOURCE_DIR) + "/" + rel; }
+std::string BinaryPath(const std::string& rel) { return std::string(DPNAV_BINARY_DIR) + "/" + rel; }
+
 std::optional<std::string> SharedDir() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("DPNAV_SHARED_DIR"); env && *env) {

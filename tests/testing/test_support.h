@@ -1,4 +1,5 @@
-// Helpers shared by the tests: locating ../shared, small random worlds.
+// Helpers shared by the tests: locating the repository, the build and ../shared.
+// Thread-safe: every function only reads constants and the file system.
 #ifndef DPNAV_TESTS_TESTING_TEST_SUPPORT_H_
 #define DPNAV_TESTS_TESTING_TEST_SUPPORT_H_
 
@@ -6,6 +7,12 @@
 #include <string>
 
 namespace dpnav::testing {
+
+// `rel` under the repository's root and under the build directory. The two
+// roots are compiled into test_support.cc alone, so that every other test
+// file compiles the same in every clone (and a compiler cache can share it).
+std::string SourcePath(const std::string& rel);
+std::string BinaryPath(const std::string& rel);
 
 // The absolute path of the `shared/` folder beside the repository (or
 // $DPNAV_SHARED_DIR), or nullopt when it is absent.
