@@ -27,8 +27,14 @@ COPY core/ core/
 COPY server/ server/
 COPY client/ client/
 
-RUN cmake -S /src -B /build -G Ninja \
+# The compiler cache lives in a BuildKit cache mount: it outlives the layer,
+# so a rebuild after a source change compiles only the changed files.
+ENV CCACHE_DIR=/root/.cache/ccache CCACHE_BASEDIR=/src CCACHE_MAXSIZE=4G
+RUN --mount=type=cache,target=/root/.cache/ccache \
+    cmake -S /src -B /build -G Ninja \
       -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_C_COMPILER_LAUNCHER=ccache \
+      -DCMAKE_CXX_COMPILER_LAUNCHER=ccache \
       -DCMAKE_INSTALL_PREFIX=/usr/local \
       -DDPNAV_BUILD_TESTS=OFF \
       -DDPNAV_BUILD_BENCHMARKS=OFF \
