@@ -102,6 +102,10 @@ std::unique_ptr<grpc::Server> BuildGrpcServer(const ServerOptions& o, const std:
   for (grpc::Service* service : services) builder.RegisterService(service);
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, o.max_concurrent_streams);
+  // gRPC sets SO_REUSEPORT by default, which lets a second server bind a port
+  // one already serves and silently take half of its new connections. A port
+  // in use is an error ("cannot listen") instead.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   return builder.BuildAndStart();
 }
 

@@ -378,6 +378,23 @@ TEST(ServerCancel, StopsPlanningOfACancelledCall) {
   EXPECT_TRUE(stub->PlanPath(ctx.get(), PlanRequest(id, P(10, 10), P(12000, 9000)), &plan).ok());
 }
 
+TEST(ServerListen, APortAnotherServerServesIsAnError) {
+  auto first = StartServer(TestOptions());
+  ServerOptions o = TestOptions();
+  o.port = first->port();
+  Server second(o);
+  const absl::Status s = second.Listen();
+  EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << s;
+  EXPECT_TRUE(absl::StrContains(s.message(), "cannot listen")) << s;
+  // Every new connection still reaches the first server.
+  for (int i = 0; i < 8; ++i) {
+    auto stub = Stub(first->address());
+    v1::PingResponse pong;
+    auto ctx = Ctx();
+    EXPECT_TRUE(stub->Ping(ctx.get(), {}, &pong).ok());
+  }
+}
+
 TEST(ServerMetrics, EndpointServesPrometheusText) {
   ServerOptions o = TestOptions();
   o.metrics_port = 0;
