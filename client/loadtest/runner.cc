@@ -262,7 +262,11 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
       }
       ++report_.completed;
       ++report_.status[StatusName(status.code())];
-      if (status.ok()) ++report_.ok;
+      if (status.ok()) {
+        ++report_.ok;
+      } else {
+        report_.first_error.try_emplace(StatusName(status.code()), std::string(status.message()));
+      }
       if (path != nullptr) {
         ++report_.outcomes[OutcomeName(path->outcome())];
         report_.server_queue_us.Record(
@@ -367,6 +371,7 @@ void RunReport::Merge(const RunReport& other) {
   intended_span_s += other.intended_span_s;
   asked_rps = intended_span_s > 0 ? asked_requests / intended_span_s : 0;
   reregistrations += other.reregistrations;
+  for (const auto& [k, m] : other.first_error) first_error.try_emplace(k, m);
   server_queue_us.Merge(other.server_queue_us);
   server_plan_us.Merge(other.server_plan_us);
   client_cpu_s += other.client_cpu_s;
@@ -448,6 +453,9 @@ nlohmann::ordered_json ReportJson(const RunReport& r) {
   j["intended_span_s"] = Round(r.intended_span_s, 1e-4);
   j["send_span_s"] = Round(r.send_span_s, 1e-4);
   j["reregistrations"] = r.reregistrations;
+  nlohmann::ordered_json first_error = nlohmann::ordered_json::object();
+  for (const auto& [name, message] : r.first_error) first_error[name] = message;
+  j["first_error"] = std::move(first_error);
   auto server_us = [](const Histogram& s) {
     return nlohmann::ordered_json{{"p50", s.Quantile(0.5)},
                                   {"p90", s.Quantile(0.9)},

@@ -72,6 +72,10 @@ struct RunReport {
   double intended_span_s = 0;   // First to last intended send.
   double asked_rps = 0;         // 0: not applicable (closed loop).
   int64_t reregistrations = 0;  // Maps registered again after NOT_FOUND.
+  // The first error message seen per gRPC status name: what a failed run's
+  // report shows of why (a count alone does not tell "shutting down" from a
+  // lost connection).
+  std::map<std::string, std::string> first_error;
   // What the server reported in each OK PlanPath reply (queue_us, plan_us),
   // in microseconds: separates planning from the RPC's own cost.
   Histogram server_queue_us;
@@ -96,7 +100,7 @@ absl::StatusOr<RunReport> RunLoad(Client& client, const std::vector<ReplayReques
 // throughput_rps, asked_rps, achieved_rps, duration_s, latency_us {min, p50,
 // p90, p99, p999, max, mean}, latency_by_status_us {name: {count, p50, p99,
 // max}}, service_by_status_us (the same from the actual send), send_lag_us
-// {p50, p99, max}, reregistrations.
+// {p50, p99, max}, reregistrations, first_error {name: message}.
 nlohmann::ordered_json ReportJson(const RunReport& report);
 // A few lines for people.
 std::string ReportText(const RunReport& report);

@@ -28,6 +28,7 @@
 #include "absl/strings/str_split.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "testing/test_support.h"
 #include "tests/server/server_test_util.h"
 
 namespace dpnav::server {
@@ -160,12 +161,13 @@ int RunTool(const std::vector<std::string>& args, const std::string& log,
 }
 
 TEST(ServerOverload, FarAboveCapacityStaysUpWithBoundedMemory) {
-  const std::string loadtest = DPNAV_BINARY_DIR "/client/loadtest/dpnav-loadtest";
+  const std::string loadtest = ::dpnav::testing::BinaryPath("client/loadtest/dpnav-loadtest");
   ASSERT_TRUE(fs::exists(loadtest)) << "build dpnav-loadtest first";
   const std::string dir = TempDir("overload");
   const std::string replay = dir + "/warehouse.replay";
-  ASSERT_EQ(RunTool({loadtest, "synth", "--map", DPNAV_SOURCE_DIR "/examples/maps/warehouse.json",
-                     "--requests", "500", "--seed", "6", "--out", replay},
+  ASSERT_EQ(RunTool({loadtest, "synth", "--map",
+                     ::dpnav::testing::SourcePath("examples/maps/warehouse.json"), "--requests",
+                     "500", "--seed", "6", "--out", replay},
                     dir + "/synth.log"),
             0)
       << ReadFile(dir + "/synth.log");
@@ -217,6 +219,10 @@ TEST(ServerOverload, FarAboveCapacityStaysUpWithBoundedMemory) {
   ASSERT_TRUE(by_status.contains("RESOURCE_EXHAUSTED")) << by_status.dump();
   EXPECT_EQ(by_status["RESOURCE_EXHAUSTED"]["count"].get<int64_t>(), rejected);
   EXPECT_EQ(by_status["OK"]["count"].get<int64_t>(), ok);
+  // The report keeps the server's own words for the rejection.
+  EXPECT_TRUE(
+      absl::StrContains(report["first_error"].value("RESOURCE_EXHAUSTED", ""), "queue is full"))
+      << report["first_error"].dump();
 
   EXPECT_EQ(Health(Addr(port)), grpc::health::v1::HealthCheckResponse::SERVING);
   auto stub = Stub(Addr(port));
