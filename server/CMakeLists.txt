@@ -37,6 +37,7 @@ add_library(dpnav_server_lib STATIC
   server.cc
   status_mapping.cc
   untrusted_text.cc
+  waypoint_fields.cc
   worker_pool.cc)
 target_include_directories(dpnav_server_lib PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -12,37 +12,10 @@
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
 #include "server/untrusted_text.h"
+#include "server/waypoint_fields.h"
 
 namespace dpnav::server {
 namespace {
-
-DeviationRegion ToRegion(const v1::Waypoint& w) {
-  DeviationRegion r;
-  r.centre = Vec2(w.position().x(), w.position().y());
-  if (w.deviation_x() > 0 || w.deviation_y() > 0) {
-    r.rx = w.deviation_x();
-    r.ry = w.deviation_y();
-  } else {
-    r.rx = r.ry = w.allowed_deviation();
-  }
-  return r;
-}
-
-absl::Status CheckWaypoint(const v1::Waypoint& w, const std::string& what) {
-  const double values[] = {w.position().x(), w.position().y(), w.allowed_deviation(),
-                           w.deviation_x(), w.deviation_y()};
-  for (double v : values) {
-    if (!std::isfinite(v)) return absl::InvalidArgumentError(absl::StrCat(what, " is not finite"));
-  }
-  if (w.allowed_deviation() < 0 || w.deviation_x() < 0 || w.deviation_y() < 0) {
-    return absl::InvalidArgumentError(absl::StrCat(what, ": deviations must be >= 0"));
-  }
-  if ((w.deviation_x() > 0) != (w.deviation_y() > 0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(what, ": deviation_x and deviation_y must both be 0 or both > 0"));
-  }
-  return absl::OkStatus();
-}
 
 void SetPoint(const Vec2& p, v1::Point* out) {
   out->set_x(p.x());
@@ -156,8 +129,8 @@ absl::Status CheckOrderFields(const v1::PlanPathRequest& r) {
 TourRequest ToTourRequest(const v1::PlanPathRequest& r) {
   TourRequest t;
   t.start = Vec2(r.start().x(), r.start().y());
-  for (const v1::Waypoint& w : r.waypoints()) t.waypoints.push_back(ToRegion(w));
-  if (r.has_goal_region()) t.goal = ToRegion(r.goal_region());
+  for (const v1::Waypoint& w : r.waypoints()) t.waypoints.push_back(ToDeviationRegion(w));
+  if (r.has_goal_region()) t.goal = ToDeviationRegion(r.goal_region());
   t.goal.centre = Vec2(r.goal().x(), r.goal().y());
   t.planner = ToPlanRequest(r.options(), r.start(), r.goal()).planner;
   return t;

@@ -7,21 +7,10 @@
 #include "core/planning/path_arcs.h"
 #include "core/planning/path_clearance.h"
 #include "core/planning/tour.h"
+#include "server/waypoint_fields.h"
 
 namespace dpnav::server {
 namespace {
-
-DeviationRegion Region(const v1::Waypoint& w) {
-  DeviationRegion r;
-  r.centre = Vec2(w.position().x(), w.position().y());
-  if (w.deviation_x() > 0 || w.deviation_y() > 0) {
-    r.rx = w.deviation_x();
-    r.ry = w.deviation_y();
-  } else {
-    r.rx = r.ry = w.allowed_deviation();
-  }
-  return r;
-}
 
 bool HasOrder(const v1::RenderPathRequest& r) {
   return r.waypoints_size() > 0 || r.turning_radius() > 0 || r.show_clearance();
@@ -34,17 +23,9 @@ absl::Status CheckRenderOrder(const v1::RenderPathRequest& r) {
     return absl::InvalidArgumentError(absl::StrCat("at most ", kMaxTourWaypoints, " waypoints"));
   }
   for (int k = 0; k < r.waypoints_size(); ++k) {
-    const v1::Waypoint& w = r.waypoints(k);
-    for (double v : {w.position().x(), w.position().y(), w.allowed_deviation(), w.deviation_x(),
-                     w.deviation_y()}) {
-      if (!std::isfinite(v)) {
-        return absl::InvalidArgumentError(absl::StrCat("waypoints[", k, "] is not finite"));
-      }
-    }
-    if (w.allowed_deviation() < 0 || w.deviation_x() < 0 || w.deviation_y() < 0 ||
-        (w.deviation_x() > 0) != (w.deviation_y() > 0)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("waypoints[", k, "]: deviations must be >= 0, both semi-axes or neither"));
+    if (absl::Status s = CheckWaypoint(r.waypoints(k), absl::StrCat("waypoints[", k, "]"));
+        !s.ok()) {
+      return s;
     }
   }
   if (!std::isfinite(r.turning_radius()) || r.turning_radius() < 0) {
@@ -61,7 +42,7 @@ absl::Status AddRenderOrder(const PreparedMap& prepared, const v1::RenderPathReq
                             const StopCondition& stop, RenderInput* input) {
   if (!HasOrder(r)) return absl::OkStatus();
   RenderOrderLayer order;
-  for (const v1::Waypoint& w : r.waypoints()) order.waypoints.push_back(Region(w));
+  for (const v1::Waypoint& w : r.waypoints()) order.waypoints.push_back(ToDeviationRegion(w));
   if (!order.waypoints.empty()) {
     TourRequest tour;
     tour.start = Vec2(r.start().x(), r.start().y());
