@@ -182,30 +182,6 @@ GridIndex IndexGrid(const planning_internal::PaddedGrid& grid,
   return idx;
 }
 
-// The cells that most recently blocked a candidate, most recent first (a
-// cell that blocked one candidate often blocks the next).
-struct RecentBlockers {
-  static constexpr int kMax = 4;
-  std::pair<int, int> cells[kMax];
-  int size = 0;
-
-  // True when one of them blocks the open segment; that one moves to the front.
-  bool Block(int xa, int ya, int xb, int yb) {
-    for (int k = 0; k < size; ++k) {
-      if (planning_internal::SegmentCrossesCell(xa, ya, xb, yb, cells[k].first, cells[k].second)) {
-        std::rotate(cells, cells + k, cells + k + 1);  // Move to front.
-        return true;
-      }
-    }
-    return false;
-  }
-  void Add(std::pair<int, int> cell) {
-    size = std::min(size + 1, kMax);
-    std::rotate(cells, cells + size - 1, cells + size);
-    cells[0] = cell;
-  }
-};
-
 // The lattice points strictly between (xa, ya) and b are free vertices (no
 // pinch, not surrounded).
 bool LatticePointsFree(const planning_internal::PaddedGrid& grid, int xa, int ya,
@@ -246,7 +222,7 @@ absl::Status GridPairs(const planning_internal::PaddedGrid& grid,
   const std::vector<uint32_t>& col_pos = idx.col_pos;
 
   planning_internal::UpwardSweep sweep(grid, lattice);
-  RecentBlockers blockers;
+  planning_internal::RecentBlockingCells blockers;
   int xa = 0, ya = 0;
   uint32_t a = 0;
   auto try_pair = [&](uint32_t b) -> absl::Status {

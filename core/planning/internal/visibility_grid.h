@@ -75,6 +75,31 @@ inline bool SegmentCrossesCell(int x0, int y0, int x1, int y1, int ci, int cj) {
   return pos && neg;
 }
 
+// The cells that most recently blocked a segment from one lattice point, most
+// recent first: a cell that blocked one candidate often blocks the next, and
+// testing it is one exact integer test instead of a walk.
+struct RecentBlockingCells {
+  static constexpr int kMax = 4;
+  std::pair<int, int> cells[kMax];
+  int size = 0;
+
+  // True when one of them blocks the open segment; that one moves to the front.
+  bool Block(int xa, int ya, int xb, int yb) {
+    for (int k = 0; k < size; ++k) {
+      if (SegmentCrossesCell(xa, ya, xb, yb, cells[k].first, cells[k].second)) {
+        std::rotate(cells, cells + k, cells + k + 1);  // Move to front.
+        return true;
+      }
+    }
+    return false;
+  }
+  void Add(std::pair<int, int> cell) {
+    size = std::min(size + 1, kMax);
+    std::rotate(cells, cells + size - 1, cells + size);
+    cells[0] = cell;
+  }
+};
+
 }  // namespace dpnav::planning_internal
 
 #endif  // DPNAV_CORE_PLANNING_INTERNAL_VISIBILITY_GRID_H_

@@ -52,30 +52,6 @@ bool InAny(const Vec2& p, const std::vector<Box>& boxes) {
   return false;
 }
 
-// Grid cells that recently blocked a segment from the same node, most
-// recent first: a cell that blocked one segment often blocks the next, and
-// testing it is one exact integer test instead of a walk.
-struct RecentCells {
-  static constexpr int kMax = 4;
-  std::pair<int, int> cells[kMax];
-  int size = 0;
-
-  bool Block(int xa, int ya, int xb, int yb) {
-    for (int k = 0; k < size; ++k) {
-      if (SegmentCrossesCell(xa, ya, xb, yb, cells[k].first, cells[k].second)) {
-        std::rotate(cells, cells + k, cells + k + 1);
-        return true;
-      }
-    }
-    return false;
-  }
-  void Add(std::pair<int, int> cell) {
-    size = std::min(size + 1, kMax);
-    std::rotate(cells, cells + size - 1, cells + size);
-    cells[0] = cell;
-  }
-};
-
 // The map as the update sees it. Region tests run in "local" coordinates:
 // world coordinates for rectangle worlds (change boxes grown by a hair, so
 // rounding can only make a test say "meets"), lattice vertex indices for
@@ -116,7 +92,7 @@ class Space {
   // a and b are nodes, in local coordinates (a before b in node order).
   // `recent` (grids; may be null): blockers of earlier segments from a.
   bool SegmentFree(const Vec2& a_local, const Vec2& b_local, const Vec2& a, const Vec2& b,
-                   RecentCells* recent = nullptr) const {
+                   RecentBlockingCells* recent = nullptr) const {
     if (grid_ == nullptr) return checker_.SegmentFree(a, b);
     const int xa = static_cast<int>(a_local.x()), ya = static_cast<int>(a_local.y());
     const int xb = static_cast<int>(b_local.x()), yb = static_cast<int>(b_local.y());
@@ -260,7 +236,7 @@ class PairCollector {
 
   // Tangent at both ends and free: an edge (a < b).
   // `recent`: blockers of earlier segments from one of the two ends.
-  absl::Status Test(uint32_t a, uint32_t b, RecentCells* recent = nullptr) {
+  absl::Status Test(uint32_t a, uint32_t b, RecentBlockingCells* recent = nullptr) {
     const Node &na = nodes_[a], &nb = nodes_[b];
     const Vec2 u = nb.pos - na.pos;
     if (!Taut(na.quadrant, u) || !Taut(nb.quadrant, -u)) return absl::OkStatus();
@@ -322,7 +298,7 @@ absl::Status FreshPairs(const std::vector<Node>& nodes, const StopCondition& sto
   for (uint32_t f = 0; f < n; ++f) {
     if (nodes[f].parent != kNone) continue;
     if (StopReason why = stop.Check(); why != StopReason::kNone) return StopStatus(why);
-    RecentCells recent;
+    RecentBlockingCells recent;
     for (uint32_t u = 0; u < n; ++u) {
       if (u == f || (nodes[u].parent == kNone && u < f)) continue;
       if (absl::Status s = out->Test(std::min(f, u), std::max(f, u), &recent); !s.ok()) return s;
@@ -431,7 +407,7 @@ absl::Status KeptPairsAcrossClears(const std::vector<Node>& nodes, const Space& 
     if (nodes[a].parent == kNone) continue;
     if (StopReason why = stop.Check(); why != StopReason::kNone) return StopStatus(why);
     const Node& na = nodes[a];
-    RecentCells recent;
+    RecentBlockingCells recent;
     absl::Status s = buckets.ForNodesBehind(na.local, a, space.cleared(), [&](uint32_t b) {
       const Node& nb = nodes[b];
       const Vec2 u = nb.pos - na.pos;
