@@ -96,6 +96,7 @@ set(DPNAV_TEST_LIBS ${DPNAV_CORE_LIBS} dpnav_testing nlohmann_json::nlohmann_jso
 set(DPNAV_CLI_SERVER_TESTS cli_bad_input_test cli_render_test cli_server_test
     cli_live_maps_test)
 list(APPEND DPNAV_CLI_SERVER_TESTS cli_drive_flags_test)
+list(APPEND DPNAV_CLI_SERVER_TESTS cli_render_orders_test)
 if(DPNAV_BUILD_SERVER AND TARGET dpnav_client AND TARGET dpnav_server_lib)
   list(APPEND DPNAV_TEST_LIBS dpnav_client dpnav_server_lib)
   dpnav_add_tests(cli)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "absl/strings/str_cat.h"
@@ -10,48 +11,78 @@
 
 namespace dpnav::cli {
 
-absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* request) {
+namespace {
+
+// A heading flag in degrees, into radians; nullopt when absent.
+absl::StatusOr<std::optional<double>> GetHeading(const ParsedFlags& flags, absl::string_view name) {
+  if (!flags.Has(name)) return std::nullopt;
+  auto deg = flags.GetDouble(name, 0);
+  if (!deg.ok()) return deg.status();
+  if (!std::isfinite(*deg))
+    return absl::InvalidArgumentError(absl::StrCat("--", name, " must be finite"));
+  return *deg * std::numbers::pi / 180;
+}
+
+// A finite, non-negative number flag (0 when absent).
+absl::StatusOr<double> GetNonNegative(const ParsedFlags& flags, absl::string_view name) {
+  auto v = flags.GetDouble(name, 0);
+  if (!v.ok()) return v.status();
+  if (!std::isfinite(*v) || *v < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("--", name, " must be >= 0"));
+  }
+  return *v;
+}
+
+// The flags plan and render share: --via (repeatable), --turning-radius,
+// --start-heading, --goal-heading.
+template <typename Request>
+absl::Status AddSharedOrderFlags(const ParsedFlags& flags, Request* request) {
   for (const std::string& text : flags.GetAll("via")) {
     auto w = ParseWaypoint(text);
     if (!w.ok()) return absl::InvalidArgumentError(absl::StrCat("--via: ", w.status().message()));
-    AddWaypoint(*w, request);
+    *request->add_waypoints() = *w;
   }
-  if (flags.Has("goal-heading")) {
-    auto deg = flags.GetDouble("goal-heading", 0);
-    if (!deg.ok()) return deg.status();
-    if (!std::isfinite(*deg)) return absl::InvalidArgumentError("--goal-heading must be finite");
-    request->set_goal_heading(*deg * std::numbers::pi / 180);
-  }
-  auto radius = flags.GetDouble("turning-radius", 0);
+  auto radius = GetNonNegative(flags, "turning-radius");
   if (!radius.ok()) return radius.status();
-  if (!std::isfinite(*radius) || *radius < 0) {
-    return absl::InvalidArgumentError("--turning-radius must be >= 0");
-  }
   request->set_turning_radius(*radius);
-  if (flags.Has("start-heading")) {
-    auto deg = flags.GetDouble("start-heading", 0);
-    if (!deg.ok()) return deg.status();
-    if (!std::isfinite(*deg)) return absl::InvalidArgumentError("--start-heading must be finite");
-    request->set_start_heading(*deg * std::numbers::pi / 180);
-  }
-  auto clearance = flags.GetDouble("min-clearance", 0);
+  auto start = GetHeading(flags, "start-heading");
+  if (!start.ok()) return start.status();
+  if (*start) request->set_start_heading(**start);
+  auto goal = GetHeading(flags, "goal-heading");
+  if (!goal.ok()) return goal.status();
+  if (*goal) request->set_goal_heading(**goal);
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* request) {
+  if (absl::Status s = AddSharedOrderFlags(flags, request); !s.ok()) return s;
+  auto clearance = GetNonNegative(flags, "min-clearance");
   if (!clearance.ok()) return clearance.status();
-  if (!std::isfinite(*clearance) || *clearance < 0) {
-    return absl::InvalidArgumentError("--min-clearance must be >= 0");
-  }
   request->set_min_clearance(*clearance);
-  auto speed = flags.GetDouble("speed", 0);
+  auto speed = GetNonNegative(flags, "speed");
   if (!speed.ok()) return speed.status();
-  if (!std::isfinite(*speed) || *speed < 0) {
-    return absl::InvalidArgumentError("--speed must be >= 0");
-  }
   request->set_speed(*speed);
-  auto accel = flags.GetDouble("acceleration", 0);
+  auto accel = GetNonNegative(flags, "acceleration");
   if (!accel.ok()) return accel.status();
-  if (!std::isfinite(*accel) || *accel < 0) {
-    return absl::InvalidArgumentError("--acceleration must be >= 0");
-  }
   request->set_acceleration(*accel);
+  return absl::OkStatus();
+}
+
+absl::Status AddRenderOrderFlags(const ParsedFlags& flags, v1::RenderPathRequest* request) {
+  if (absl::Status s = AddSharedOrderFlags(flags, request); !s.ok()) return s;
+  if (flags.Has("min-clearance")) {
+    // RenderPath has no clearance to plan for: say so rather than drop it.
+    auto clearance = GetNonNegative(flags, "min-clearance");
+    if (!clearance.ok()) return clearance.status();
+    if (*clearance > 0) {
+      return absl::InvalidArgumentError(
+          "--min-clearance: render does not plan for a clearance; --show-clearance marks the "
+          "drawn path's least-clearance point (plan --min-clearance plans with one)");
+    }
+  }
+  request->set_show_clearance(flags.Has("show-clearance"));
   return absl::OkStatus();
 }
 

@@ -1,6 +1,7 @@
 // The remote `plan` command's order flags (--via, --goal-heading, --speed,
 // --acceleration, --turning-radius, --start-heading) into a PlanPathRequest, and the order part of
-// its answer. Plain functions; the printing ones write to stdout: call from one thread.
+// its answer; the same flags of the remote `render` command into a RenderPathRequest. Plain
+// functions; the printing ones write to stdout: call from one thread.
 #ifndef DPNAV_CLIENT_CLI_SERVER_PLAN_ORDER_FLAGS_H_
 #define DPNAV_CLIENT_CLI_SERVER_PLAN_ORDER_FLAGS_H_
 
@@ -13,6 +14,11 @@ namespace dpnav::cli {
 
 // INVALID_ARGUMENT naming the flag when a value is malformed.
 absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* request);
+
+// --via, --turning-radius, --start-heading, --goal-heading (parsed as for
+// plan) and --show-clearance; INVALID_ARGUMENT naming the flag when a value is
+// malformed, and for --min-clearance > 0 (RenderPath plans for none).
+absl::Status AddRenderOrderFlags(const ParsedFlags& flags, v1::RenderPathRequest* request);
 
 // True when the request uses an order field (its answer then gets the order
 // lines; a plain plan keeps the `plan-batch` line format).

@@ -12,6 +12,7 @@
 #include "client/cli/cli_util.h"
 #include "client/cli/commands.h"
 #include "client/cli_server/connection_flags.h"
+#include "client/cli_server/plan_order_flags.h"
 
 namespace dpnav::cli {
 namespace {
@@ -51,6 +52,15 @@ std::vector<FlagSpec> RemoteRenderFlagSpecs() {
       {"y-down", "", "draw y down (MovingAI maps: as the file)"},
       {"units", "U", "length unit in the legend (mm, m, cells)"},
       {"title", "TEXT", "the picture's title (default: the map's name)"},
+      {"via", "X,Y[,R]",
+       "a waypoint (R: allowed deviation; X,Y,RX,RY an ellipse); the tour through them is drawn "
+       "last; repeatable",
+       true},
+      {"turning-radius", "R", "draw the last path's arcs of radius R (its driven curve)"},
+      {"start-heading", "DEG", "the heading at the start, degrees (with --turning-radius)"},
+      {"goal-heading", "DEG", "the heading at the goal, degrees (with --turning-radius)"},
+      {"show-clearance", "", "mark the last path's least-clearance point"},
+      {"min-clearance", "C", "not for render (plan --min-clearance); an error when C > 0"},
   };
 }
 
@@ -126,6 +136,7 @@ absl::Status BuildRequest(const ParsedFlags& flags, v1::RenderPathRequest* reque
   }
   if (absl::Status s = AddPlanners(flags, request); !s.ok()) return s;
   if (absl::Status s = AddNumbers(flags, request); !s.ok()) return s;
+  if (absl::Status s = AddRenderOrderFlags(flags, request); !s.ok()) return s;
   request->set_show_iterations(flags.Has("iterations"));
   if (flags.Has("no-skeleton")) request->set_show_skeleton(false);
   if (flags.Has("no-vertices")) request->set_show_vertices(false);
