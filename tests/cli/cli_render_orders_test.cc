@@ -21,6 +21,7 @@
 #include "gtest/gtest.h"
 #include "server/server.h"
 #include "tests/client/client_test_util.h"
+#include "tests/testing/order_check.h"
 #include "tests/testing/svg_check.h"
 
 namespace dpnav {
@@ -29,13 +30,17 @@ namespace {
 using dpnav::testing::CliBinary;
 using dpnav::testing::CommandResult;
 using dpnav::testing::CountLines;
+using dpnav::testing::FirstVisit;
 using dpnav::testing::ParsedSvg;
 using dpnav::testing::ParseSvgText;
+using dpnav::testing::PointClearance;
 using dpnav::testing::ReadWholeFile;
 using dpnav::testing::RunCommand;
+using dpnav::testing::ScaledSegmentDistance;
 using dpnav::testing::SourcePath;
 using dpnav::testing::TempDir;
 using Attrs = std::map<std::string, std::string>;
+using Region = dpnav::testing::OrderRegion;
 
 constexpr double kStartX = 500, kStartY = 500, kGoalX = 19500, kGoalY = 11500;
 constexpr double kRadius = 300;
@@ -81,44 +86,6 @@ std::vector<double> Numbers(const std::string& text) {
     out.push_back(Num(std::string(t)));
   }
   return out;
-}
-
-// The distance from p to segment a-b after dividing x by rx and y by ry
-// (an axis-aligned ellipse of semi-axes rx, ry becomes the unit disc).
-double ScaledSegmentDistance(Vec2 p, Vec2 a, Vec2 b, double rx, double ry) {
-  const Vec2 s(1 / rx, 1 / ry);
-  p = p.cwiseProduct(s), a = a.cwiseProduct(s), b = b.cwiseProduct(s);
-  const Vec2 d = b - a;
-  const double t = d.squaredNorm() == 0 ? 0 : std::clamp((p - a).dot(d) / d.squaredNorm(), 0., 1.);
-  return (a + t * d - p).norm();
-}
-
-struct Region {
-  double x, y, rx, ry;  // rx = ry = 0: through the point.
-};
-
-// The first segment index >= `from` that enters the region, or -1.
-int FirstVisit(const std::vector<Vec2>& path, const Region& w, int from) {
-  for (int k = std::max(from, 0); k + 1 < static_cast<int>(path.size()); ++k) {
-    const Vec2 p(w.x, w.y);
-    const bool in = w.rx == 0 ? ScaledSegmentDistance(p, path[k], path[k + 1], 1, 1) <= kWorldTol
-                              : ScaledSegmentDistance(p, path[k], path[k + 1], w.rx, w.ry) <=
-                                    1 + kWorldTol / std::min(w.rx, w.ry);
-    if (in) return k;
-  }
-  return -1;
-}
-
-// Brute force: the distance from p to the nearest box or the map's border.
-double Clearance(const RectWorld& world, const Vec2& p) {
-  double best = std::min({p.x() - world.origin.x(), world.origin.x() + world.width - p.x(),
-                          p.y() - world.origin.y(), world.origin.y() + world.height - p.y()});
-  for (const Box& b : world.obstacles) {
-    const double dx = std::max({b.min.x() - p.x(), 0.0, p.x() - b.max.x()});
-    const double dy = std::max({b.min.y() - p.y(), 0.0, p.y() - b.max.y()});
-    best = std::min(best, std::hypot(dx, dy));
-  }
-  return std::max(best, 0.0);
 }
 
 class CliRenderOrdersTest : public ::testing::Test {
@@ -200,7 +167,7 @@ TEST_F(CliRenderOrdersTest, OrderLayerIsDrawnWhereAsked) {
   EXPECT_LE((tour.back() - Vec2(kGoalX, kGoalY)).norm(), kWorldTol);
   int at = 0;
   for (size_t k = 0; k < want.size(); ++k) {
-    at = FirstVisit(tour, want[k], at);
+    at = FirstVisit(tour, want[k], at, kWorldTol);
     ASSERT_GE(at, 0) << "waypoint " << k << " not visited after the one before";
   }
 
@@ -228,11 +195,11 @@ TEST_F(CliRenderOrdersTest, OrderLayerIsDrawnWhereAsked) {
   const Vec2 where = f.ToWorld(Num(c.at("cx")), Num(c.at("cy")));
   auto world = ReadMapFile(SourcePath("examples/maps/warehouse.json"));
   ASSERT_TRUE(world.ok()) << world.status();
-  EXPECT_NEAR(Num(c.at("data-clearance")), Clearance(std::get<RectWorld>(*world), where),
+  EXPECT_NEAR(Num(c.at("data-clearance")), PointClearance(std::get<RectWorld>(*world), where),
               kWorldTol);
   double on_tour = 1e300;
   for (size_t k = 0; k + 1 < tour.size(); ++k) {
-    on_tour = std::min(on_tour, ScaledSegmentDistance(where, tour[k], tour[k + 1], 1, 1));
+    on_tour = std::min(on_tour, ScaledSegmentDistance(where, tour[k], tour[k + 1]));
   }
   EXPECT_LE(on_tour, kWorldTol);
 }
