@@ -87,6 +87,10 @@ if(DPNAV_BUILD_SERVER AND TARGET dpnav_client)
     list(APPEND DPNAV_TEST_LIBS dpnav_server_lib)
   endif()
   dpnav_add_tests(client)
+  # The Python order example's test parses the picture it writes.
+  if(TARGET python_example_test)
+    target_link_libraries(python_example_test PRIVATE EXPAT::EXPAT)
+  endif()
 endif()
 
 # The dpnav CLI's tests, all in tests/cli: they run the dpnav binary (so it is

@@ -1,6 +1,6 @@
 # Python stubs for dpnav.v1, generated at build time into
-# ${CMAKE_CURRENT_BINARY_DIR}/gen (never committed), for fleet_manager.py and
-# tests/client/python_example_test.cc.
+# ${CMAKE_CURRENT_BINARY_DIR}/gen (never committed), for fleet_manager.py,
+# order_client.py and tests/client/python_example_test.cc.
 #
 # Debian's python3-grpc-tools (1.14) bundles a protoc too old for proto3
 # `optional` fields, so the messages come from Debian's protoc (3.21, the

@@ -1,5 +1,6 @@
-// Runs the Python fleet-manager example (client/python/fleet_manager.py, on
-// stubs generated at build time) against a real in-process server.
+// Runs the Python examples (client/python/fleet_manager.py and
+// order_client.py, on stubs generated at build time) against a real
+// in-process server.
 #include <unistd.h>
 
 #include <set>
@@ -12,9 +13,12 @@
 #include "core/io/scenario.h"
 #include "dpnav/client.h"
 #include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
 #include "server/server.h"
 #include "tests/client/client_test_util.h"
 #include "tests/testing/brute_force.h"
+#include "tests/testing/order_check.h"
+#include "tests/testing/svg_check.h"
 
 namespace dpnav {
 namespace {
@@ -155,6 +159,99 @@ TEST(PythonExampleTest, FleetManagerReplansTheRobotsAnUpdateBreaks) {
     EXPECT_NE(lines[i].find(", valid"), std::string::npos) << lines[i];
     ++i;
   }
+}
+
+// One order through client/python/order_client.py: the printed path is
+// checked here, not by the server: it visits each waypoint's deviation region
+// in order (point-to-polyline distance), enters no obstacle (brute force), keeps
+// the asked clearance (exact segment-box distances), and its ETA is length /
+// speed (no acceleration limit). The picture it asked for parses and shows the
+// waypoints and their deviation shapes.
+TEST(PythonExampleTest, OrderClientPlansAnOrderAndDrawsIt) {
+  const std::string python = PythonWithStubs();
+  const std::string gen = BinaryPath("client/python/gen");
+  if (python.empty()) GTEST_SKIP() << kNoStubs;
+  auto started = dpnav::testing::StartLoopbackServer();
+  ASSERT_NE(started, nullptr);
+  dpnav::testing::TempDir dir;
+  const std::string svg_file = dir.File("order.svg");
+  const std::vector<dpnav::testing::OrderRegion> regions = {
+      {7000, 6000, 600, 600}, {16000, 3000, 800, 400}, {10000, 10000, 0, 0}};
+  constexpr double kClearance = 200, kSpeed = 1000;
+  auto r = RunCommand({"/usr/bin/env",
+                       "PYTHONPATH=" + gen,
+                       python,
+                       SourcePath("client/python/order_client.py"),
+                       "--target",
+                       started->address(),
+                       "--map",
+                       SourcePath("examples/maps/warehouse.json"),
+                       "--from",
+                       "500,500",
+                       "--to",
+                       "19500,11500",
+                       "--via",
+                       "7000,6000,600",
+                       "--via",
+                       "16000,3000,800,400",
+                       "--via",
+                       "10000,10000",
+                       "--start-heading",
+                       "90",
+                       "--goal-heading",
+                       "0",
+                       "--turning-radius",
+                       "300",
+                       "--min-clearance",
+                       "200",
+                       "--speed",
+                       "1000",
+                       "--render",
+                       svg_file});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["status"], "OK");
+  EXPECT_EQ(out["reached"], 3);
+  EXPECT_EQ(out["valid"], true) << "the server's ValidatePath";
+  std::vector<Vec2> path;
+  for (const auto& p : out["path"]) path.push_back(Vec2(p[0].get<double>(), p[1].get<double>()));
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_EQ(path.front(), Vec2(500, 500));
+  EXPECT_EQ(path.back(), Vec2(19500, 11500));
+  EXPECT_TRUE(dpnav::testing::VisitsInOrder(path, regions, 1e-6));
+
+  auto world = ReadMapFile(SourcePath("examples/maps/warehouse.json"));
+  ASSERT_TRUE(world.ok()) << world.status();
+  EXPECT_TRUE(dpnav::testing::IsValidPath(*world, path).ok());
+  const RectWorld& rect = std::get<RectWorld>(*world);
+  const double clearance = dpnav::testing::FreePathClearance(rect, path);
+  EXPECT_GE(clearance, kClearance - 1e-6);
+  EXPECT_NEAR(out["min_clearance"].get<double>(), clearance, 1e-6);
+  const Vec2 where(out["min_clearance_at"][0].get<double>(),
+                   out["min_clearance_at"][1].get<double>());
+  EXPECT_NEAR(dpnav::testing::PointClearance(rect, where), clearance, 1e-6);
+  double length = 0;
+  for (size_t k = 0; k + 1 < path.size(); ++k) length += (path[k + 1] - path[k]).norm();
+  EXPECT_NEAR(out["length"].get<double>(), length, 1e-6 * length);
+  EXPECT_NEAR(out["eta_s"].get<double>(), length / kSpeed, 1e-6 * length / kSpeed);
+  EXPECT_GE(out["arcs"].get<int>(), 1);
+
+  const std::string text = ReadWholeFile(svg_file);
+  EXPECT_EQ(out["picture"]["bytes"].get<size_t>(), text.size());
+  const dpnav::testing::ParsedSvg svg = dpnav::testing::ParseSvgText(text);
+  ASSERT_TRUE(svg.ok) << svg.error;
+  EXPECT_EQ(svg.Count("waypoint"), regions.size());
+  EXPECT_EQ(svg.Count("deviation"), 2u) << "a disc and an ellipse; none for the point";
+  EXPECT_GE(svg.Count("arc"), 1u);
+  EXPECT_EQ(svg.Count("min-clearance"), 1u);
+
+  // Bad arguments: exit 2 naming the flag, before any call.
+  r = RunCommand({"/usr/bin/env", "PYTHONPATH=" + gen, python,
+                  SourcePath("client/python/order_client.py"), "--target", started->address(),
+                  "--map", SourcePath("examples/maps/warehouse.json"), "--from", "500,500", "--to",
+                  "19500,11500", "--via", "1,x"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--via"), std::string::npos) << r.err;
 }
 
 }  // namespace
