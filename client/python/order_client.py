@@ -8,7 +8,9 @@ asks ValidatePath whether the answer is free, and prints one JSON object: the
 outcome, the length, how many waypoints were reached, the least clearance and
 where, the ETA, the arcs of the driven curve and the path. With --render it
 also asks RenderPath for the order's picture (waypoints, deviation shapes,
-arcs, least-clearance point) and writes it.
+arcs, least-clearance point) and writes it; RenderPath plans the tour itself
+and has no clearance field, so with --min-clearance the drawn tour can differ
+from the printed path.
 
   PYTHONPATH=build/client/python/gen python3 client/python/order_client.py \\
       --target 127.0.0.1:50051 --map examples/maps/warehouse.json \\
