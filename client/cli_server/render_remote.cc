@@ -17,7 +17,7 @@
 namespace dpnav::cli {
 namespace {
 
-constexpr absl::string_view kLabel = "dpnav render";
+constexpr absl::string_view kLabel = "--server render";  // PrintError adds "dpnav ".
 
 // A non-negative integer flag no larger than `max` (0 when absent).
 absl::StatusOr<uint32_t> GetCount(const ParsedFlags& flags, absl::string_view name, int64_t max) {

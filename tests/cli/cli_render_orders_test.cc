@@ -6,7 +6,8 @@
 // least-clearance mark must sit where the order put it, the drawn tour must
 // visit each deviation region in order (point-to-polyline distance computed
 // here) and the clearance mark must agree with a brute-force distance to the
-// map's boxes. Malformed values are one error line and exit 2.
+// map's boxes. Malformed values are one error line and exit 2; the server's
+// waypoint limit is one line and exit 1.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -233,6 +234,18 @@ TEST_F(CliRenderOrdersTest, BadValuesAreOneErrorLine) {
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_TRUE(ReadWholeFile(out).empty()) << "no picture for bad flags";
   }
+}
+
+TEST_F(CliRenderOrdersTest, TooManyWaypointsIsTheServersError) {
+  const std::string out = dir_.File("many.svg");
+  auto args = RenderArgs(out);
+  for (int k = 0; k < 257; ++k) args.insert(args.end(), {"--via", "7000,6000"});
+  auto r = Dpnav(args);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(CountLines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("dpnav --server render: error: INVALID_ARGUMENT: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("256"), std::string::npos) << r.err;
+  EXPECT_TRUE(ReadWholeFile(out).empty());
 }
 
 }  // namespace
