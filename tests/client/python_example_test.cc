@@ -254,5 +254,31 @@ TEST(PythonExampleTest, OrderClientPlansAnOrderAndDrawsIt) {
   EXPECT_NE(r.err.find("--via"), std::string::npos) << r.err;
 }
 
+// A waypoint inside a shelf (checked here on the map's boxes) cannot be
+// reached: the order answers NO_PATH with the waypoints reached before it,
+// and the example exits 1.
+TEST(PythonExampleTest, OrderClientReportsAnUnreachableWaypoint) {
+  const std::string python = PythonWithStubs();
+  const std::string gen = BinaryPath("client/python/gen");
+  if (python.empty()) GTEST_SKIP() << kNoStubs;
+  auto world = ReadMapFile(SourcePath("examples/maps/warehouse.json"));
+  ASSERT_TRUE(world.ok()) << world.status();
+  const Vec2 inside(3000, 1600);
+  bool in_a_box = false;
+  for (const Box& b : std::get<RectWorld>(*world).obstacles) in_a_box |= b.ContainsOpen(inside);
+  ASSERT_TRUE(in_a_box);
+  auto started = dpnav::testing::StartLoopbackServer();
+  ASSERT_NE(started, nullptr);
+  auto r = RunCommand({"/usr/bin/env", "PYTHONPATH=" + gen, python,
+                       SourcePath("client/python/order_client.py"), "--target", started->address(),
+                       "--map", SourcePath("examples/maps/warehouse.json"), "--from", "500,500",
+                       "--to", "19500,11500", "--via", "7000,6000,600", "--via", "3000,1600",
+                       "--speed", "1000"});
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["status"], "NO_PATH");
+  EXPECT_EQ(out["reached"], 1);
+}
+
 }  // namespace
 }  // namespace dpnav
