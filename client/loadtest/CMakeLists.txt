@@ -5,6 +5,7 @@ add_executable(dpnav-loadtest
   main.cc
   replay.cc
   runner.cc
+  updates.cc
   synth.cc
   ${PROJECT_SOURCE_DIR}/client/cli_server/connection_flags.cc
   # The CLI's flag parser and output helpers (owned by the CLI work).

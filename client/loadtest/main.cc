@@ -5,8 +5,11 @@
 //   dpnav-loadtest run --target ADDR --replay REPLAY
 //       [--speed X | --rate R | --concurrency C] [--duration SECONDS | --requests N]
 //       [--connections K] [--json FILE] [--empty | --floor [--rounds R]]
+//       [--update-every-ms T [--update-box X0,Y0,X1,Y1]]
 #include <cstdio>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "absl/strings/match.h"
@@ -19,6 +22,7 @@
 #include "client/loadtest/replay.h"
 #include "client/loadtest/runner.h"
 #include "client/loadtest/synth.h"
+#include "client/loadtest/updates.h"
 #include "dpnav/client.h"
 
 namespace dpnav::loadtest {
@@ -68,6 +72,9 @@ std::vector<FlagSpec> RunSpecs() {
       {"wait-for-ready", "", "queue calls while no server is reachable"},
       {"lb", "POLICY", "round_robin (default) or pick_first"},
       {"quiet", "", "no progress line"},
+      {"update-every-ms", "T", "meanwhile UpdateMap the run's map every T ms (block, clear, ...)"},
+      {"update-box", "X0,Y0,X1,Y1",
+       "with --update-every-ms: the box, in map coordinates (default: chosen, see README)"},
   };
   for (auto& s : cli::ConnectionFlagSpecs()) specs.push_back(s);
   return specs;
@@ -149,7 +156,34 @@ struct RunSettings {
   int64_t connections = 1;
   bool floor = false;
   int64_t rounds = 1;
+  double update_every_ms = 0;  // > 0: map updates during the run.
+  std::optional<v1::Rectangle> update_box;
 };
+
+// --update-every-ms and --update-box checked.
+absl::Status ParseUpdateSettings(const ParsedFlags& flags, RunSettings* settings) {
+  if (!flags.Has("update-every-ms")) {
+    if (flags.Has("update-box")) {
+      return absl::InvalidArgumentError("--update-box needs --update-every-ms");
+    }
+    return absl::OkStatus();
+  }
+  auto every = flags.GetDouble("update-every-ms", 0);
+  if (!every.ok()) return absl::InvalidArgumentError(every.status().message());
+  if (!(*every > 0) || !(*every <= 3600000)) {
+    return absl::InvalidArgumentError("--update-every-ms must be in (0, 3600000]");
+  }
+  if (flags.Has("empty") || flags.Has("floor")) {
+    return absl::InvalidArgumentError("--update-every-ms needs plans: not with --empty or --floor");
+  }
+  settings->update_every_ms = *every;
+  if (auto text = flags.Get("update-box")) {
+    auto box = ParseUpdateBox(*text);
+    if (!box.ok()) return box.status();
+    settings->update_box = *box;
+  }
+  return absl::OkStatus();
+}
 
 // The run flags checked (every error is a usage error).
 absl::StatusOr<RunSettings> ParseRunSettings(const ParsedFlags& flags) {
@@ -218,6 +252,7 @@ absl::StatusOr<RunSettings> ParseRunSettings(const ParsedFlags& flags) {
   settings.connections = *connections;
   settings.floor = flags.Has("floor");
   settings.rounds = *rounds;
+  if (absl::Status s = ParseUpdateSettings(flags, &settings); !s.ok()) return s;
   return settings;
 }
 
@@ -239,14 +274,52 @@ absl::Status RegisterReplayMaps(Client& client, Replay* replay) {
 
 struct RunReports {
   RunReport plan;
-  RunReport floor;  // With --floor only.
+  RunReport floor;                      // With --floor only.
+  std::optional<UpdateReport> updates;  // With --update-every-ms only.
 };
+
+// The map updates of a run; `updater` (destroyed first) uses `live`.
+struct Updates {
+  std::unique_ptr<LiveMapClient> live;
+  std::unique_ptr<MapUpdater> updater;
+};
+
+// The run's map is the first request's (after binding): its box checked
+// against the map's bounds (INVALID_ARGUMENT) or chosen, and the updater made.
+absl::StatusOr<Updates> PrepareUpdates(Client& client, const ClientOptions& client_options,
+                                       const Replay& replay, const RunSettings& settings) {
+  const ReplayRequest& first = replay.requests.front();
+  if (!first.plan_path) return absl::UnknownError("--update-every-ms needs PlanPath requests");
+  const std::string& map_id = first.plan_path->map_id();
+  auto map = client.GetMap(map_id);
+  if (!map.ok()) {
+    return absl::UnknownError(
+        absl::StrCat("the run's map ", map_id, ": ", map.status().ToString()));
+  }
+  v1::Rectangle box;
+  if (settings.update_box) {
+    if (absl::Status s = CheckBoxMeetsMap(*settings.update_box, map->info()); !s.ok()) return s;
+    box = *settings.update_box;
+  } else {
+    auto chosen = ChooseUpdateBox(client, map->info(), replay.requests);
+    if (!chosen.ok()) return absl::UnknownError(chosen.status().message());
+    box = *chosen;
+  }
+  auto live = LiveMapClient::Create(client_options);
+  if (!live.ok()) return absl::UnknownError(live.status().ToString());
+  Updates updates;
+  updates.live = *std::move(live);
+  updates.updater =
+      std::make_unique<MapUpdater>(*updates.live, map_id, box, settings.update_every_ms);
+  return updates;
+}
 
 // The load (and with --floor, the same load of Ping), round after round.
 absl::StatusOr<RunReports> RunRounds(Client& client, const std::vector<ReplayRequest>& requests,
                                      const RunSettings& settings) {
   const RunOptions& run = settings.run;
   RunReports reports;
+  if (run.updater != nullptr) run.updater->Start();
   for (int64_t round = 0; round < (settings.floor ? settings.rounds : 1); ++round) {
     RunOptions phase = run;
     phase.label = run.empty ? "empty" : "plan";
@@ -267,6 +340,10 @@ absl::StatusOr<RunReports> RunRounds(Client& client, const std::vector<ReplayReq
     } else {
       reports.floor.Merge(*f);
     }
+  }
+  if (run.updater != nullptr) {
+    run.updater->Stop();
+    reports.updates = run.updater->Report();
   }
   return reports;
 }
@@ -290,6 +367,7 @@ void PrintReports(const RunSettings& settings, const std::string& target,
     std::printf("plan / floor: throughput %s, p50 %s, p99 %s\n", ratio["throughput"].dump().c_str(),
                 ratio["p50"].dump().c_str(), ratio["p99"].dump().c_str());
   }
+  if (reports.updates) std::printf("%s", UpdatesText(*reports.updates).c_str());
   std::fflush(stdout);
 }
 
@@ -308,6 +386,7 @@ absl::Status WriteJsonReport(const std::string& json_path, const RunSettings& se
     j["floor"] = ReportJson(reports.floor);
     j["floor_ratio"] = Ratio(reports.plan, reports.floor);
   }
+  if (reports.updates) j["updates"] = UpdatesJson(*reports.updates);
   std::ofstream out(json_path);
   out << cli::JsonText(j) << "\n";
   out.close();
@@ -358,6 +437,16 @@ int RunRun(int argc, char** argv) {
   if (!client.ok()) return PrintError(kName, client.status(), kExitUsage);
   if (absl::Status s = RegisterReplayMaps(**client, &*replay); !s.ok()) {
     return PrintError(kName, s.message(), kExitError);
+  }
+  Updates updates;
+  if (settings->update_every_ms > 0) {
+    auto prepared = PrepareUpdates(**client, *client_options, *replay, *settings);
+    if (!prepared.ok()) {
+      const bool usage = prepared.status().code() == absl::StatusCode::kInvalidArgument;
+      return PrintError(kName, prepared.status().message(), usage ? kExitUsage : kExitError);
+    }
+    updates = *std::move(prepared);
+    settings->run.updater = updates.updater.get();
   }
 
   auto reports = RunRounds(**client, replay->requests, *settings);

@@ -217,38 +217,61 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
   }
 
   // --- Both ------------------------------------------------------------------
+  // What a completion needs to know about its call.
+  struct Sent {
+    Clock::time_point intended;
+    Clock::time_point sent;
+    bool closed = false;
+    int64_t mark = 0;         // The updater's window mark at the send.
+    bool on_version = false;  // Named a version the updater made.
+  };
+
   void Send(int64_t index, Clock::time_point intended, bool closed) {
-    const Clock::time_point sent = Clock::now();
+    Sent call{intended, Clock::now(), closed};
     {
       absl::MutexLock lock(&mu_);
-      if (report_.sent == 0) first_send_ = sent;
-      last_send_ = std::max(last_send_, sent);
+      if (report_.sent == 0) first_send_ = call.sent;
+      last_send_ = std::max(last_send_, call.sent);
       ++report_.sent;
     }
     auto self = shared_from_this();
     if (options_.empty) {
-      client_.PingAsync(ping_, [self, intended, sent, closed](absl::StatusOr<v1::PingResponse> r) {
-        self->Complete(intended, sent, r.status(), nullptr, nullptr, closed);
+      client_.PingAsync(ping_, [self, call](absl::StatusOr<v1::PingResponse> r) {
+        self->Complete(call, r.status(), nullptr, nullptr);
       });
       return;
     }
     const ReplayRequest& request = requests_[static_cast<size_t>(index) % requests_.size()];
+    MapUpdater* updater = options_.updater;
+    if (updater != nullptr) call.mark = updater->WindowMark();
     if (request.plan_path) {
-      client_.PlanPathAsync(*request.plan_path, [self, intended, sent,
-                                                 closed](absl::StatusOr<v1::PlanPathResponse> r) {
-        self->Complete(intended, sent, r.status(), r.ok() ? &*r : nullptr, nullptr, closed);
+      v1::PlanPathRequest req = *request.plan_path;
+      if (updater != nullptr && req.map_id() == updater->base_id()) {
+        req.set_map_id(updater->LatestId());
+        call.on_version = req.map_id() != updater->base_id();
+      }
+      client_.PlanPathAsync(std::move(req), [self, call](absl::StatusOr<v1::PlanPathResponse> r) {
+        self->Complete(call, r.status(), r.ok() ? &*r : nullptr, nullptr);
       });
     } else {
-      client_.PlanPathsAsync(*request.plan_paths, [self, intended, sent, closed](
-                                                      absl::StatusOr<v1::PlanPathsResponse> r) {
-        self->Complete(intended, sent, r.status(), nullptr, r.ok() ? &*r : nullptr, closed);
-      });
+      client_.PlanPathsAsync(*request.plan_paths,
+                             [self, call](absl::StatusOr<v1::PlanPathsResponse> r) {
+                               self->Complete(call, r.status(), nullptr, r.ok() ? &*r : nullptr);
+                             });
     }
   }
 
-  void Complete(Clock::time_point intended, Clock::time_point sent, const absl::Status& status,
-                const v1::PlanPathResponse* path, const v1::PlanPathsResponse* paths, bool closed) {
+  void Complete(const Sent& call, const absl::Status& status, const v1::PlanPathResponse* path,
+                const v1::PlanPathsResponse* paths) {
     const Clock::time_point now = Clock::now();
+    const Clock::time_point intended = call.intended;
+    const Clock::time_point sent = call.sent;
+    const bool closed = call.closed;
+    if (options_.updater != nullptr && !options_.empty && paths == nullptr) {
+      options_.updater->CountPlan(
+          call.mark, call.on_version,
+          path != nullptr ? OutcomeName(path->outcome()) : StatusName(status.code()));
+    }
     {
       absl::MutexLock lock(&mu_);
       const uint64_t latency = static_cast<uint64_t>(std::max<int64_t>(0, Nanos(now - intended)));

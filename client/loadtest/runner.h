@@ -24,6 +24,7 @@
 #include "absl/status/statusor.h"
 #include "client/loadtest/histogram.h"
 #include "client/loadtest/replay.h"
+#include "client/loadtest/updates.h"
 #include "dpnav/client.h"
 #include "nlohmann/json.hpp"
 
@@ -48,6 +49,9 @@ struct RunOptions {
   int64_t max_in_flight = 10000;
   bool progress = true;  // The live line on stderr, at most once a second.
   std::string label = "run";
+  // Not null: a PlanPath on the updater's base map names its latest version
+  // instead, and each plan's answer is counted in the updater's report.
+  MapUpdater* updater = nullptr;
 };
 
 struct RunReport {
