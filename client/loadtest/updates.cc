@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <utility>
 
 #include "absl/strings/numbers.h"
@@ -22,8 +23,12 @@ using Clock = std::chrono::steady_clock;
 constexpr double kBoxSideFraction = 0.03;
 constexpr int kGridCandidates = 16;
 constexpr size_t kMaxMidpointCandidates = 64;
-// Each block cycle moves the box by this fraction of its width (see updates.h).
+// Each block cycle moves the box by this fraction of its width, plus a
+// run's own salt of up to kSalts steps of kShiftPerSalt (together less than
+// one cycle's step), so no two cycles of any runs block the same box.
 constexpr double kShiftPerCycle = 1e-3;
+constexpr int kSalts = 10000;
+constexpr double kShiftPerSalt = 1e-7;
 constexpr absl::Duration kUpdateTimeout = absl::Seconds(30);
 
 int64_t NowNs() {
@@ -130,23 +135,31 @@ absl::StatusOr<v1::Rectangle> ChooseUpdateBox(Client& client, const v1::MapInfo&
                            info.min_y() + h * (j + 0.5) / kGridCandidates);
     }
   }
-  const double margin = side + info.options().robot_radius();
-  for (const auto& [cx, cy] : centres) {
-    const v1::Rectangle box = Square(cx, cy, side);
-    if (!Inside(box, info)) continue;
-    bool far = true;
-    for (const v1::Point& p : ends) far = far && DistanceToBox(p, box) >= margin;
-    if (!far) continue;
-    auto free = BoxFree(client, info.map_id(), box);
-    if (!free.ok()) return free.status();
-    if (*free) return box;
+  // The largest square that fits: 3% of the smaller side, then halved twice
+  // (a long replay leaves few big squares clear of its starts and goals).
+  for (double fit = side; fit > side / 5; fit /= 2) {
+    const double margin = fit / 4 + info.options().robot_radius();
+    for (const auto& [cx, cy] : centres) {
+      const v1::Rectangle box = Square(cx, cy, fit);
+      if (!Inside(box, info)) continue;
+      bool far = true;
+      for (size_t i = 0; far && i < ends.size(); ++i) far = DistanceToBox(ends[i], box) >= margin;
+      if (!far) continue;
+      auto free = BoxFree(client, info.map_id(), box);
+      if (!free.ok()) return free.status();
+      if (*free) return box;
+    }
   }
   return absl::NotFoundError(
       "found no free update box away from the replay's starts and goals; give --update-box");
 }
 
 MapUpdater::MapUpdater(LiveMapClient& live, std::string base_id, v1::Rectangle box, double every_ms)
-    : live_(live), base_id_(std::move(base_id)), box_(std::move(box)), every_ms_(every_ms) {
+    : live_(live),
+      base_id_(std::move(base_id)),
+      box_(std::move(box)),
+      every_ms_(every_ms),
+      salt_(static_cast<int>(std::random_device()() % kSalts)) {
   absl::MutexLock lock(&mu_);
   latest_id_ = base_id_;
   report_.every_ms = every_ms_;
@@ -215,7 +228,8 @@ void MapUpdater::UpdateOnce(int64_t k) {
   request.set_map_id(LatestId());
   // Update k blocks (even k) or clears (odd k) the box of cycle k / 2.
   v1::Rectangle box = box_;
-  const double shift = kShiftPerCycle * static_cast<double>(k / 2) * (box.max_x() - box.min_x());
+  const double shift = (kShiftPerCycle * static_cast<double>(k / 2) + kShiftPerSalt * salt_) *
+                       (box.max_x() - box.min_x());
   box.set_min_x(box.min_x() + shift);
   box.set_max_x(box.max_x() + shift);
   *(k % 2 == 0 ? request.add_block() : request.add_clear()) = box;

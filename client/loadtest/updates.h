@@ -3,11 +3,12 @@
 // and clearing one box, and keeps the id of the latest version so that the
 // plans name the map the way a fleet manager would (the newest version).
 //
-// Each block moves the box by a thousandth of its width per cycle: a block
-// that gave back a map already held would be answered `already_registered`
-// with nothing prepared, and the run would measure no preparation at all
-// after the first cycle. Each clear removes exactly the box just blocked and
-// so gives back the parent map (answered `already_registered`, its id).
+// Each block moves the box by a thousandth of its width per cycle, plus a
+// random offset per run below that step: a block that gave back a map already
+// held (by this run or an earlier one on the same server) would be answered
+// `already_registered` with nothing prepared, and the run would measure no
+// preparation at all. Each clear removes exactly the box just blocked and so
+// gives back the parent map (answered `already_registered`, its id).
 //
 // MapUpdater is thread-safe: Start/Stop from the thread running the load,
 // LatestId/WindowMark/CountPlan from any sender or completion thread.
@@ -39,10 +40,11 @@ absl::StatusOr<v1::Rectangle> ParseUpdateBox(const std::string& text);
 // applies, in the map's query coordinates: cells for MovingAI maps).
 absl::Status CheckBoxMeetsMap(const v1::Rectangle& box, const v1::MapInfo& info);
 
-// The default box: a square of side 3% of the map's smaller side, centred on
-// the midpoint of the first replay request on `map_id` (then on a 16 x 16
-// grid of the bounds) whose square lies inside the map, is free (its outline
-// and diagonals pass ValidatePath) and keeps one side plus the robot radius
+// The default box: a square of side 3% of the map's smaller side (or, when
+// none fits, 1.5% and then 0.75%), centred on the midpoint of the first of
+// the replay's first 64 requests on the map (then on a 16 x 16 grid of the
+// bounds) whose square lies inside the map, is free (its outline and
+// diagonals pass ValidatePath) and keeps a quarter side plus the robot radius
 // away from every start and goal on the map. So a block makes robots detour
 // (or finds no path) but never makes a start or goal occupied.
 // NOT_FOUND when no candidate fits.
@@ -97,6 +99,7 @@ class MapUpdater {
   const std::string base_id_;
   const v1::Rectangle box_;
   const double every_ms_;
+  const int salt_;  // This run's offset of the box (see updates.cc).
   std::thread thread_;
   std::atomic<int64_t> window_{0};
 

@@ -120,13 +120,13 @@ TEST_F(LoadtestUpdatesTest, UpdatesDuringARun) {
   EXPECT_EQ(Sum(u["plans_during_update"]) + Sum(u["plans_outside_update"]), plans);
   EXPECT_EQ(u["plans_on_version"].get<int64_t>() + u["plans_on_base"].get<int64_t>(), plans);
 
-  // The box keeps one side away from every start and goal.
+  // The box keeps a quarter side away from every start and goal.
   const nlohmann::json& box = u["box"];
   const double side = box["max_x"].get<double>() - box["min_x"].get<double>();
   auto records = ReadRecords(replay_);
   for (size_t i = 1; i < records.size(); ++i) {
-    EXPECT_GE(DistanceToBox(records[i].plan_path().start(), box), side);
-    EXPECT_GE(DistanceToBox(records[i].plan_path().goal(), box), side);
+    EXPECT_GE(DistanceToBox(records[i].plan_path().start(), box), side / 4);
+    EXPECT_GE(DistanceToBox(records[i].plan_path().goal(), box), side / 4);
   }
 
   // The server holds one version per block, each made from the base map.
