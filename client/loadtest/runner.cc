@@ -270,7 +270,8 @@ class LoadRun : public std::enable_shared_from_this<LoadRun> {
     if (options_.updater != nullptr && !options_.empty && paths == nullptr) {
       options_.updater->CountPlan(
           call.mark, call.on_version,
-          path != nullptr ? OutcomeName(path->outcome()) : StatusName(status.code()));
+          path != nullptr ? OutcomeName(path->outcome()) : StatusName(status.code()),
+          static_cast<uint64_t>(std::max<int64_t>(0, Nanos(now - intended))));
     }
     {
       absl::MutexLock lock(&mu_);

@@ -192,11 +192,13 @@ std::string MapUpdater::LatestId() const {
   return latest_id_;
 }
 
-void MapUpdater::CountPlan(int64_t sent_mark, bool on_version, const std::string& key) {
+void MapUpdater::CountPlan(int64_t sent_mark, bool on_version, const std::string& key,
+                           uint64_t latency_ns) {
   const bool during = sent_mark % 2 == 1 || WindowMark() != sent_mark;
   absl::MutexLock lock(&mu_);
   ++(on_version ? report_.plans_on_version : report_.plans_on_base);
   ++(during ? report_.plans_during : report_.plans_outside)[key];
+  (during ? report_.plan_latency_during_ns : report_.plan_latency_outside_ns).Record(latency_ns);
 }
 
 UpdateReport MapUpdater::Report() const {
@@ -278,14 +280,20 @@ nlohmann::ordered_json UpdatesJson(const UpdateReport& r) {
   j["new_versions"] = r.new_versions;
   j["already_registered"] = r.already_registered;
   j["late"] = r.late;
-  j["latency_us"] = {{"p50", us(r.latency_ns.Quantile(0.5))},
-                     {"p99", us(r.latency_ns.Quantile(0.99))},
-                     {"max", us(r.latency_ns.max())}};
+  auto latency = [&us](const Histogram& h) {
+    return nlohmann::ordered_json{{"count", h.count()},
+                                  {"p50", us(h.Quantile(0.5))},
+                                  {"p99", us(h.Quantile(0.99))},
+                                  {"max", us(h.max())}};
+  };
+  j["latency_us"] = latency(r.latency_ns);
   j["span_s"] = std::round(r.span_s * 1e4) / 1e4;
   j["plans_on_version"] = r.plans_on_version;
   j["plans_on_base"] = r.plans_on_base;
   j["plans_during_update"] = counts(r.plans_during);
   j["plans_outside_update"] = counts(r.plans_outside);
+  j["plan_latency_during_update_us"] = latency(r.plan_latency_during_ns);
+  j["plan_latency_outside_update_us"] = latency(r.plan_latency_outside_ns);
   return j;
 }
 
@@ -309,8 +317,13 @@ std::string UpdatesText(const UpdateReport& r) {
                         ms(r.latency_ns.max()));
   absl::StrAppendFormat(&out, "plans       on a version %d, on the base map %d\n",
                         r.plans_on_version, r.plans_on_base);
-  absl::StrAppend(&out, "  during an update  ", join(r.plans_during), "\n");
-  absl::StrAppend(&out, "  outside updates   ", join(r.plans_outside), "\n");
+  auto plans = [&](const char* label, const std::map<std::string, int64_t>& counts,
+                   const Histogram& h) {
+    absl::StrAppendFormat(&out, "  %-17s %s; latency ms p50 %.3f  p99 %.3f  max %.3f\n", label,
+                          join(counts), ms(h.Quantile(0.5)), ms(h.Quantile(0.99)), ms(h.max()));
+  };
+  plans("during an update", r.plans_during, r.plan_latency_during_ns);
+  plans("outside updates", r.plans_outside, r.plan_latency_outside_ns);
   return out;
 }
 

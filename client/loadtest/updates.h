@@ -71,6 +71,8 @@ struct UpdateReport {
   int64_t plans_on_base = 0;
   std::map<std::string, int64_t> plans_during;   // An UpdateMap was in flight.
   std::map<std::string, int64_t> plans_outside;  // None was.
+  Histogram plan_latency_during_ns;              // As the run's latency_us.
+  Histogram plan_latency_outside_ns;
 };
 
 class MapUpdater {
@@ -87,8 +89,8 @@ class MapUpdater {
   std::string LatestId() const;
   // Odd while an UpdateMap is in flight; moves on at its start and its end.
   int64_t WindowMark() const { return window_.load(std::memory_order_acquire); }
-  // A plan sent at mark `sent_mark` answered with `key`.
-  void CountPlan(int64_t sent_mark, bool on_version, const std::string& key);
+  // A plan sent at mark `sent_mark` answered with `key` after `latency_ns`.
+  void CountPlan(int64_t sent_mark, bool on_version, const std::string& key, uint64_t latency_ns);
   UpdateReport Report() const;
 
  private:

@@ -118,6 +118,9 @@ TEST_F(LoadtestUpdatesTest, UpdatesDuringARun) {
     EXPECT_TRUE(outcome == "OK" || outcome == "NO_PATH") << outcome;
   }
   EXPECT_EQ(Sum(u["plans_during_update"]) + Sum(u["plans_outside_update"]), plans);
+  EXPECT_EQ(u["plan_latency_during_update_us"]["count"], Sum(u["plans_during_update"]));
+  EXPECT_EQ(u["plan_latency_outside_update_us"]["count"], Sum(u["plans_outside_update"]));
+  EXPECT_EQ(u["latency_us"]["count"], count);
   EXPECT_EQ(u["plans_on_version"].get<int64_t>() + u["plans_on_base"].get<int64_t>(), plans);
 
   // The box keeps a quarter side away from every start and goal.
