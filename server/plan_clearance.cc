@@ -1,5 +1,6 @@
 #include "server/plan_clearance.h"
 
+#include "core/planning/clearance_dial.h"
 #include "core/planning/clearance_plan.h"
 #include "core/planning/path_clearance.h"
 #include "server/request_validation.h"
@@ -30,17 +31,30 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> Grown(const PreparedMap& prep
   return PreparedMap::Create(*map, {}, stop);
 }
 
+absl::StatusOr<ClearanceWeightResult> PlanEitherWay(const PreparedMap& prepared,
+                                                    const v1::PlanPathRequest& request,
+                                                    const StopCondition& stop) {
+  const PlanRequest plan = ToPlanRequest(request.options(), request.start(), request.goal());
+  if (request.clearance_weight() > 0) {
+    return PlanWithClearanceWeight(prepared, plan, request.clearance_weight(), stop);
+  }
+  const double c = request.min_clearance();
+  auto grown = Grown(prepared, c, stop);
+  if (!grown.ok()) return grown.status();
+  auto r = PlanWithClearance(prepared, **grown, plan, c, stop);
+  if (!r.ok()) return r.status();
+  return ClearanceWeightResult{*std::move(r), c};
+}
+
 }  // namespace
 
 grpc::Status PlanClearancePath(const PreparedMap& prepared, const v1::PlanPathRequest& request,
                                const StopCondition& stop, int64_t queue_us,
                                v1::PlanPathResponse* out) {
-  const double c = request.min_clearance();
-  auto grown = Grown(prepared, c, stop);
-  if (!grown.ok()) return ToGrpcStatus(grown.status());
-  const PlanRequest plan = ToPlanRequest(request.options(), request.start(), request.goal());
-  auto r = PlanWithClearance(prepared, **grown, plan, c, stop);
-  if (!r.ok()) return ToGrpcStatus(r.status());
+  auto either = PlanEitherWay(prepared, request, stop);
+  if (!either.ok()) return ToGrpcStatus(either.status());
+  const ClearancePlanResult* r = &either->plan;
+  out->set_clearance_target(either->clearance_target);
   const PlanResult& p = r->result;
   if (OutcomeIsRpcError(p.outcome)) return OutcomeRpcStatus(p.outcome, p.message);
   out->set_outcome(ToProtoOutcome(p.outcome));
@@ -72,6 +86,19 @@ TourResult PlanClearanceTour(const PreparedMap& prepared, const TourRequest& tou
     AddPassage(whole, out);
   }
   return r;
+}
+
+TourResult PlanWeightedTour(const PreparedMap& prepared, const TourRequest& tour, double weight,
+                            const StopCondition& stop, v1::PlanPathResponse* out) {
+  TourRequest skeleton = tour;
+  skeleton.planner = PlannerKind::kSkeleton;
+  TourResult widest = PlanTour(prepared, skeleton, stop);
+  if (!widest.ok()) return widest;
+  const double c = weight * RouteClearance(prepared.map(), widest.path);
+  out->set_clearance_target(c);
+  if (c > 0 && weight < 1) return PlanClearanceTour(prepared, tour, c, stop, out);
+  if (c > 0) AddPassage(WholePathPassage(prepared.map(), widest.path), out);
+  return c > 0 ? widest : PlanTour(prepared, tour, stop);
 }
 
 }  // namespace dpnav::server

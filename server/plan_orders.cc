@@ -4,6 +4,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "core/planning/clearance_dial.h"
 #include "core/planning/path_arcs.h"
 #include "core/planning/path_clearance.h"
 #include "core/planning/path_timing.h"
@@ -88,7 +89,7 @@ grpc::Status Annotate(const PreparedMap& prepared, const v1::PlanPathRequest& re
 bool HasOrderFields(const v1::PlanPathRequest& r) {
   return r.waypoints_size() > 0 || r.has_goal_heading() || r.speed() != 0 ||
          r.acceleration() != 0 || r.has_goal_region() || r.turning_radius() != 0 ||
-         r.has_start_heading() || r.min_clearance() != 0;
+         r.has_start_heading() || r.min_clearance() != 0 || r.clearance_weight() != 0;
 }
 
 absl::Status CheckOrderFields(const v1::PlanPathRequest& r) {
@@ -113,6 +114,10 @@ absl::Status CheckOrderFields(const v1::PlanPathRequest& r) {
   }
   if (!std::isfinite(r.min_clearance()) || r.min_clearance() < 0) {
     return absl::InvalidArgumentError("min_clearance must be finite and >= 0");
+  }
+  if (absl::Status s = CheckClearanceWeight(r.clearance_weight()); !s.ok()) return s;
+  if (r.min_clearance() != 0 && r.clearance_weight() != 0) {
+    return absl::InvalidArgumentError("set min_clearance or clearance_weight, not both");
   }
   if (r.has_start_heading() && !std::isfinite(r.start_heading())) {
     return absl::InvalidArgumentError("start_heading is not finite");
@@ -140,15 +145,18 @@ grpc::Status PlanOrderOnMap(const PreparedMap& prepared, const v1::PlanPathReque
                             const StopCondition& stop, int64_t queue_us, Metrics* metrics,
                             v1::PlanPathResponse* response) {
   if (request.waypoints_size() == 0 && !request.has_goal_region()) {
-    grpc::Status s = request.min_clearance() > 0
+    grpc::Status s = request.min_clearance() > 0 || request.clearance_weight() > 0
                          ? PlanClearancePath(prepared, request, stop, queue_us, response)
                          : PlanPathOnMap(prepared, request, stop, queue_us, metrics, response);
     if (s.ok()) s = Annotate(prepared, request, response);
     return s;
   }
   const TourRequest tour = ToTourRequest(request);
+  if (request.min_clearance() > 0) response->set_clearance_target(request.min_clearance());
   const TourResult result =
-      request.min_clearance() > 0
+      request.clearance_weight() > 0
+          ? PlanWeightedTour(prepared, tour, request.clearance_weight(), stop, response)
+      : request.min_clearance() > 0
           ? PlanClearanceTour(prepared, tour, request.min_clearance(), stop, response)
           : PlanTour(prepared, tour, stop);
   if (metrics != nullptr) {

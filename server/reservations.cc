@@ -108,10 +108,11 @@ absl::Status CheckReserve(const v1::PlanPathRequest& r, int64_t now_ms) {
   }
   if (r.waypoints_size() > 0 || r.has_goal_heading() || r.speed() != 0 || r.acceleration() != 0 ||
       r.has_goal_region() || r.turning_radius() != 0 || r.has_start_heading() ||
-      r.min_clearance() != 0) {
+      r.min_clearance() != 0 || r.clearance_weight() != 0) {
     return absl::InvalidArgumentError(
         "reserve plans a path from start to goal: no waypoints, headings, goal region, speed, "
-        "acceleration, turning radius or min_clearance (reserve.speed is the robot's)");
+        "acceleration, turning radius, min_clearance or clearance_weight (reserve.speed is the "
+        "robot's)");
   }
   return absl::OkStatus();
 }

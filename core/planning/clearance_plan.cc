@@ -115,6 +115,17 @@ absl::StatusOr<ClearancePlanResult> PlanWithClearance(const PreparedMap& base,
   ClearancePlanResult out;
   out.result = Plan(grown, request, stop);
   if (out.result.ok() || Final(out.result.outcome)) return out;
+  return PlanAlongSkeleton(base, grown, request, c, stop);
+}
+
+absl::StatusOr<ClearancePlanResult> PlanAlongSkeleton(const PreparedMap& base,
+                                                      const PreparedMap& grown,
+                                                      const PlanRequest& request, double c,
+                                                      const StopCondition& stop) {
+  if (!std::isfinite(c) || c <= 0) {
+    return absl::InvalidArgumentError("min_clearance must be finite and > 0");
+  }
+  ClearancePlanResult out;
   PlanRequest skeleton = request;
   skeleton.planner = PlannerKind::kSkeleton;
   out.result = Plan(base, skeleton, stop);

@@ -48,6 +48,14 @@ absl::StatusOr<ClearancePlanResult> PlanWithClearance(const PreparedMap& base,
                                                       const PlanRequest& request, double clearance,
                                                       const StopCondition& stop = {});
 
+// The second half of PlanWithClearance alone: the skeleton path on `base`,
+// its runs free in `grown` re-planned there, the rest kept and reported. The
+// route is the skeleton's even where the grown map has another way.
+absl::StatusOr<ClearancePlanResult> PlanAlongSkeleton(const PreparedMap& base,
+                                                      const PreparedMap& grown,
+                                                      const PlanRequest& request, double clearance,
+                                                      const StopCondition& stop = {});
+
 }  // namespace dpnav
 
 #endif  // DPNAV_CORE_PLANNING_CLEARANCE_PLAN_H_
