@@ -21,3 +21,8 @@ add_executable(dpnav-clearance-table clearance_table.cc)
 target_compile_options(dpnav-clearance-table PRIVATE ${DPNAV_WARNINGS})
 target_include_directories(dpnav-clearance-table PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(dpnav-clearance-table PRIVATE dpnav_planning dpnav_map_io)
+# dpnav-clearance-dial: the clearance/length dial swept over weights (bench/README.md).
+add_executable(dpnav-clearance-dial clearance_dial_table.cc)
+target_compile_options(dpnav-clearance-dial PRIVATE ${DPNAV_WARNINGS})
+target_include_directories(dpnav-clearance-dial PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(dpnav-clearance-dial PRIVATE dpnav_planning dpnav_map_io)
