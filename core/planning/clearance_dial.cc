@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "core/planning/path_clearance.h"
 #include "core/planning/planner.h"
@@ -9,7 +10,46 @@
 namespace dpnav {
 namespace {
 
-double PointClearance(const Map& map, const Vec2& p) { return MinClearance(map, {p}).clearance; }
+// On a grid, rings of cells around p's cell, nearest first: a cell k rings
+// out is at least (k - 1) cells from p, so the search stops once that passes
+// the best found (MinClearance's widening squares cost far more in open
+// halls, where the dial's route runs).
+double GridPointClearance(const OccupancyGrid& g, const Vec2& p) {
+  const Box bounds = MapBounds(Map(g));
+  double best = std::max(0.0, std::min({p.x() - bounds.min.x(), bounds.max.x() - p.x(),
+                                        p.y() - bounds.min.y(), bounds.max.y() - p.y()}));
+  const double r = g.resolution;
+  auto cell = [&](double v, double o, int n) {
+    return static_cast<int>(std::clamp(std::floor((v - o) / r), 0.0, static_cast<double>(n - 1)));
+  };
+  const int ci = cell(p.x(), g.origin.x(), g.width), cj = cell(p.y(), g.origin.y(), g.height);
+  auto offer = [&](int i, int j) {
+    if (i < 0 || j < 0 || i >= g.width || j >= g.height || !g.Blocked(i, j)) return;
+    const Box b = g.CellBox(i, j);
+    best = std::min(best, (p - p.cwiseMax(b.min).cwiseMin(b.max)).norm());
+  };
+  const int rings = std::max(g.width, g.height);
+  for (int k = 0; k <= rings && (k - 1) * r <= best; ++k) {
+    if (k == 0) {
+      offer(ci, cj);
+      continue;
+    }
+    for (int d = -k; d <= k; ++d) {
+      offer(ci + d, cj - k);
+      offer(ci + d, cj + k);
+      if (d != -k && d != k) {
+        offer(ci - k, cj + d);
+        offer(ci + k, cj + d);
+      }
+    }
+  }
+  return best;
+}
+
+double PointClearance(const Map& map, const Vec2& p) {
+  if (const auto* g = std::get_if<OccupancyGrid>(&map)) return GridPointClearance(*g, p);
+  return MinClearance(map, {p}).clearance;
+}
 
 }  // namespace
 

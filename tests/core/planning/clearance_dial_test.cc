@@ -167,6 +167,36 @@ TEST(ClearanceDialTest, RouteClearanceIsTheGreatestAlongThePath) {
   EXPECT_NEAR(RouteClearance(w, {Vec2(10, 30)}), 10, 1e-12);
 }
 
+// On grids the dial measures points by its own ring search: against every
+// blocked cell and the border, by brute force.
+TEST(ClearanceDialTest, RouteClearanceOnGridsIsTheBruteForceDistance) {
+  std::mt19937_64 rng(3);
+  int points = 0;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    testing::RandomGridOptions o;
+    o.resolution = 0.25;
+    o.origin = Vec2(-3, 2);
+    const OccupancyGrid g = testing::RandomGrid(seed, o);
+    const double w = g.width * g.resolution, h = g.height * g.resolution;
+    for (int q = 0; q < 10; ++q) {
+      const Vec2 p = g.origin + Vec2(std::uniform_real_distribution<double>(0, w)(rng),
+                                     std::uniform_real_distribution<double>(0, h)(rng));
+      double brute = std::min({p.x() - g.origin.x(), g.origin.x() + w - p.x(), p.y() - g.origin.y(),
+                               g.origin.y() + h - p.y()});
+      for (int j = 0; j < g.height; ++j) {
+        for (int i = 0; i < g.width; ++i) {
+          if (!g.Blocked(i, j)) continue;
+          const Box b = g.CellBox(i, j);
+          brute = std::min(brute, (p - p.cwiseMax(b.min).cwiseMin(b.max)).norm());
+        }
+      }
+      EXPECT_NEAR(RouteClearance(g, {p}), std::max(brute, 0.0), 1e-12) << seed << " " << q;
+      ++points;
+    }
+  }
+  EXPECT_EQ(points, 200);
+}
+
 TEST(ClearanceDialTest, RandomWorldsKeepTheirShareOutsideTheReportedPassages) {
   int planned = 0;
   std::mt19937_64 rng(7);
