@@ -15,8 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "core/io/map_io.h"
-#include "core/io/scenario.h"
+#include "bench/map_and_scenario.h"
 #include "core/planning/clearance_plan.h"
 #include "core/planning/path_clearance.h"
 #include "core/planning/planner.h"
@@ -66,17 +65,10 @@ struct Columns {
 };
 
 int RunMap(double c, const std::string& arg) {
-  const size_t colon = arg.find(':');
-  const std::string map_path = arg.substr(0, colon);
-  const std::string scen_path = colon == std::string::npos
-                                    ? map_path.substr(0, map_path.rfind('.')) + ".scen"
-                                    : arg.substr(colon + 1);
-  auto map = dpnav::ReadMapFile(map_path);
-  auto scen = dpnav::ReadScenarioFile(scen_path);
-  if (!map.ok() || !scen.ok()) {
-    std::fprintf(stderr, "%s: cannot read the map or its scenario\n", arg.c_str());
-    return 1;
-  }
+  auto input = dpnav::bench::ReadMapAndScenario(arg);
+  if (!input) return 1;
+  const dpnav::Map* map = &input->map;
+  const std::vector<dpnav::ScenarioQuery>* scen = &input->queries;
   auto base = dpnav::PreparedMap::Create(*map, {});
   const auto t0 = std::chrono::steady_clock::now();
   auto cmap = dpnav::ClearanceMap(base.ok() ? (*base)->map() : *map, c);

@@ -10,6 +10,13 @@
 namespace dpnav {
 namespace {
 
+absl::Status CheckWanted(double c) {
+  if (!std::isfinite(c) || c <= 0) {
+    return absl::InvalidArgumentError("min_clearance must be finite and > 0");
+  }
+  return absl::OkStatus();
+}
+
 // The outcomes that end the search: the wanted clearance cannot change them.
 bool Final(PlanOutcome o) {
   return o == PlanOutcome::kDeadlineExceeded || o == PlanOutcome::kCancelled ||
@@ -87,9 +94,7 @@ struct Stitcher {
 }  // namespace
 
 absl::StatusOr<Map> ClearanceMap(const Map& map, double c) {
-  if (!std::isfinite(c) || c <= 0) {
-    return absl::InvalidArgumentError("min_clearance must be finite and > 0");
-  }
+  if (absl::Status s = CheckWanted(c); !s.ok()) return s;
   auto grown = InflateMap(map, c);
   if (!grown.ok()) return grown.status();
   if (!std::holds_alternative<RectWorld>(*grown)) {
@@ -109,9 +114,7 @@ absl::StatusOr<ClearancePlanResult> PlanWithClearance(const PreparedMap& base,
                                                       const PreparedMap& grown,
                                                       const PlanRequest& request, double c,
                                                       const StopCondition& stop) {
-  if (!std::isfinite(c) || c <= 0) {
-    return absl::InvalidArgumentError("min_clearance must be finite and > 0");
-  }
+  if (absl::Status s = CheckWanted(c); !s.ok()) return s;
   ClearancePlanResult out;
   out.result = Plan(grown, request, stop);
   if (out.result.ok() || Final(out.result.outcome)) return out;
@@ -122,9 +125,7 @@ absl::StatusOr<ClearancePlanResult> PlanAlongSkeleton(const PreparedMap& base,
                                                       const PreparedMap& grown,
                                                       const PlanRequest& request, double c,
                                                       const StopCondition& stop) {
-  if (!std::isfinite(c) || c <= 0) {
-    return absl::InvalidArgumentError("min_clearance must be finite and > 0");
-  }
+  if (absl::Status s = CheckWanted(c); !s.ok()) return s;
   ClearancePlanResult out;
   PlanRequest skeleton = request;
   skeleton.planner = PlannerKind::kSkeleton;

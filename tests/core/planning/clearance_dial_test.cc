@@ -16,19 +16,10 @@
 #include "core/planning/prepared_map.h"
 #include "gtest/gtest.h"
 #include "testing/brute_force.h"
+#include "testing/clearance_worlds.h"
 
 namespace dpnav {
 namespace {
-
-double Distance(const RectWorld& w, const Vec2& p) {
-  double d = std::min({p.x(), w.width - p.x(), p.y(), w.height - p.y()});
-  for (const Box& b : w.obstacles) {
-    const double dx = std::max({b.min.x() - p.x(), 0.0, p.x() - b.max.x()});
-    const double dy = std::max({b.min.y() - p.y(), 0.0, p.y() - b.max.y()});
-    d = std::min(d, std::hypot(dx, dy));
-  }
-  return std::max(d, 0.0);
-}
 
 // Calls f(point, segment index) at points at most 0.01 apart along `path`.
 template <typename F>
@@ -42,7 +33,7 @@ void Sample(const Polyline& path, F f) {
 
 double DenseMaxClearance(const RectWorld& w, const Polyline& path) {
   double best = 0;
-  Sample(path, [&](const Vec2& p, size_t) { best = std::max(best, Distance(w, p)); });
+  Sample(path, [&](const Vec2& p, size_t) { best = std::max(best, testing::RectDistance(w, p)); });
   return best;
 }
 
@@ -94,7 +85,7 @@ double CheckAt(const Fixture& f, double w) {
     for (const ClearancePassage& fb : r->plan.fallbacks) {
       if (static_cast<int>(i) >= fb.first_vertex && static_cast<int>(i) < fb.last_vertex) return;
     }
-    kept = std::min(kept, Distance(f.world, q));
+    kept = std::min(kept, testing::RectDistance(f.world, q));
   });
   EXPECT_GE(kept, r->clearance_target - 1e-9) << "w=" << w;
   for (const ClearancePassage& fb : r->plan.fallbacks) {
@@ -106,20 +97,8 @@ double CheckAt(const Fixture& f, double w) {
   return length;
 }
 
-// A 100 x 60 hall split by a wall at x in [48, 52] with a 4-wide gap at
-// y in [28, 32] and an 18-wide one at y in [40, 58].
-RectWorld TwoGaps() {
-  RectWorld w;
-  w.width = 100;
-  w.height = 60;
-  w.obstacles.push_back({Vec2(48, 0), Vec2(52, 28)});
-  w.obstacles.push_back({Vec2(48, 32), Vec2(52, 40)});
-  w.obstacles.push_back({Vec2(48, 58), Vec2(52, 60)});
-  return w;
-}
-
 TEST(ClearanceDialTest, ZeroIsTheShortestPathAndOneTheSkeletonPath) {
-  const Fixture f = Make(TwoGaps(), Vec2(20, 30), Vec2(80, 30));
+  const Fixture f = Make(testing::GappedWall(true), Vec2(20, 30), Vec2(80, 30));
   ASSERT_TRUE(f.shortest.ok());
   ASSERT_TRUE(f.skeleton.ok());
   auto zero = PlanWithClearanceWeight(*f.base, f.request, 0);
@@ -143,7 +122,7 @@ TEST(ClearanceDialTest, ZeroIsTheShortestPathAndOneTheSkeletonPath) {
 TEST(ClearanceDialTest, EveryWeightKeepsItsShareOfTheRoutesClearance) {
   // The shortest path grazes the narrow gap's lower corners; the skeleton
   // path climbs to the gap's middle.
-  const Fixture f = Make(TwoGaps(), Vec2(20, 10), Vec2(80, 10));
+  const Fixture f = Make(testing::GappedWall(true), Vec2(20, 10), Vec2(80, 10));
   ASSERT_TRUE(f.skeleton.ok());
   std::vector<double> lengths;
   for (double w = 0; w <= 1.0 + 1e-9; w += 0.125) lengths.push_back(CheckAt(f, std::min(w, 1.0)));
@@ -155,9 +134,9 @@ TEST(ClearanceDialTest, EveryWeightKeepsItsShareOfTheRoutesClearance) {
 }
 
 TEST(ClearanceDialTest, RouteClearanceIsTheGreatestAlongThePath) {
-  const RectWorld w = TwoGaps();
-  // Along y = 50 from x = 2 to 98: greatest at the wall's gap ends? No: in
-  // the open hall, at (25, 50) and (75, 50), 10 from the top border.
+  const RectWorld w = testing::GappedWall(true);
+  // Along y = 50 from x = 2 to 98, through the wide gap: greatest in the
+  // open halls, 10 from the top border (at x in [10, 38] and [62, 90]).
   const Polyline path = {Vec2(2, 50), Vec2(98, 50)};
   const double c = RouteClearance(w, path);
   EXPECT_LE(c, DenseMaxClearance(w, path) + 1e-9);
@@ -215,7 +194,7 @@ TEST(ClearanceDialTest, RandomWorldsKeepTheirShareOutsideTheReportedPassages) {
 }
 
 TEST(ClearanceDialTest, BadWeightsAreInvalidArguments) {
-  const Fixture f = Make(TwoGaps(), Vec2(20, 30), Vec2(80, 30));
+  const Fixture f = Make(testing::GappedWall(true), Vec2(20, 30), Vec2(80, 30));
   for (double w : {-0.01, 1.01, std::nan(""), std::numeric_limits<double>::infinity()}) {
     EXPECT_EQ(PlanWithClearanceWeight(*f.base, f.request, w).status().code(),
               absl::StatusCode::kInvalidArgument)
@@ -224,7 +203,7 @@ TEST(ClearanceDialTest, BadWeightsAreInvalidArguments) {
 }
 
 TEST(ClearanceDialTest, AnUnreachableGoalIsTheOutcomeNotAnError) {
-  RectWorld w = TwoGaps();
+  RectWorld w = testing::GappedWall(true);
   w.obstacles.push_back({Vec2(48, 28), Vec2(52, 32)});
   w.obstacles.push_back({Vec2(48, 40), Vec2(52, 58)});
   const Fixture f = Make(w, Vec2(20, 30), Vec2(80, 30));

@@ -17,19 +17,10 @@
 #include "core/planning/prepared_map.h"
 #include "gtest/gtest.h"
 #include "testing/brute_force.h"
+#include "testing/clearance_worlds.h"
 
 namespace dpnav {
 namespace {
-
-double Distance(const RectWorld& w, const Vec2& p) {
-  double d = std::min({p.x(), w.width - p.x(), p.y(), w.height - p.y()});
-  for (const Box& b : w.obstacles) {
-    const double dx = std::max({b.min.x() - p.x(), 0.0, p.x() - b.max.x()});
-    const double dy = std::max({b.min.y() - p.y(), 0.0, p.y() - b.max.y()});
-    d = std::min(d, std::hypot(dx, dy));
-  }
-  return std::max(d, 0.0);
-}
 
 // Lattice points (spacing h) at least c from everything, 8-connected: is
 // there a way from near `s` to near `g`? (An under-estimate of the c-free
@@ -38,7 +29,7 @@ bool LatticeConnected(const RectWorld& w, const Vec2& s, const Vec2& g, double c
   const int nx = static_cast<int>(w.width / h) + 1, ny = static_cast<int>(w.height / h) + 1;
   std::vector<char> ok(nx * ny), seen(nx * ny);
   for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) ok[j * nx + i] = Distance(w, Vec2(i * h, j * h)) >= c;
+    for (int i = 0; i < nx; ++i) ok[j * nx + i] = testing::RectDistance(w, Vec2(i * h, j * h)) >= c;
   }
   auto idx = [&](const Vec2& p) {
     return static_cast<int>(std::round(p.y() / h)) * nx + static_cast<int>(std::round(p.x() / h));
@@ -98,7 +89,8 @@ Planned PlanAndCheck(const RectWorld& w, const Vec2& s, const Vec2& g, double c)
     }
     const int n = std::max(1, static_cast<int>(std::ceil((path[i + 1] - path[i]).norm() / 0.01)));
     for (int k = 0; k <= n; ++k) {
-      const double d = Distance(w, path[i] + (path[i + 1] - path[i]) * (double(k) / n));
+      const double d =
+          testing::RectDistance(w, path[i] + (path[i + 1] - path[i]) * (double(k) / n));
       if (!in_passage) out.sampled_min = std::min(out.sampled_min, d);
     }
   }
@@ -110,31 +102,15 @@ Planned PlanAndCheck(const RectWorld& w, const Vec2& s, const Vec2& g, double c)
       const Vec2 a = path[v], b = path[v + 1];
       const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.01)));
       for (int k = 0; k <= n; ++k)
-        least = std::min(least, Distance(w, a + (b - a) * (double(k) / n)));
+        least = std::min(least, testing::RectDistance(w, a + (b - a) * (double(k) / n)));
     }
     EXPECT_NEAR(p.clearance, least, 0.01);  // As reported (to the sampling).
   }
   return out;
 }
 
-// A wall across a 100 x 60 plane at x in [48, 52], with a gap at y in
-// [28, 32] (4 wide) and optionally a second gap at y in [40, 58] (18 wide).
-RectWorld Wall(bool wide_gap) {
-  RectWorld w;
-  w.width = 100;
-  w.height = 60;
-  w.obstacles.push_back({Vec2(48, 0), Vec2(52, 28)});
-  if (wide_gap) {
-    w.obstacles.push_back({Vec2(48, 32), Vec2(52, 40)});
-    w.obstacles.push_back({Vec2(48, 58), Vec2(52, 60)});
-  } else {
-    w.obstacles.push_back({Vec2(48, 32), Vec2(52, 60)});
-  }
-  return w;
-}
-
 TEST(ClearancePlanTest, NarrowGapIsTheReportedFallbackAndTheRestKeepsC) {
-  const RectWorld w = Wall(false);
+  const RectWorld w = testing::GappedWall(false);
   const double c = 5;
   const Vec2 s(20, 30), g(80, 30);
   ASSERT_FALSE(LatticeConnected(w, s, g, c, 0.25));  // The fallback is needed.
@@ -147,7 +123,7 @@ TEST(ClearancePlanTest, NarrowGapIsTheReportedFallbackAndTheRestKeepsC) {
 }
 
 TEST(ClearancePlanTest, AWideEnoughWayIsTakenWithoutFallback) {
-  const RectWorld w = Wall(true);
+  const RectWorld w = testing::GappedWall(true);
   const double c = 5;
   const Vec2 s(20, 30), g(80, 30);
   ASSERT_TRUE(LatticeConnected(w, s, g, c, 0.25));
@@ -158,7 +134,7 @@ TEST(ClearancePlanTest, AWideEnoughWayIsTakenWithoutFallback) {
 }
 
 TEST(ClearancePlanTest, StartNearAWallFallsBackOnlyThere) {
-  const RectWorld w = Wall(true);
+  const RectWorld w = testing::GappedWall(true);
   const double c = 5;
   const Planned p = PlanAndCheck(w, Vec2(1, 30), Vec2(80, 30), c);
   ASSERT_GE(p.r.fallbacks.size(), 1u);
