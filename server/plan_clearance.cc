@@ -1,7 +1,10 @@
 #include "server/plan_clearance.h"
 
+#include <string>
+#include <utility>
+
 #include "core/planning/clearance_plan.h"
-#include "core/planning/path_clearance.h"
+#include "core/planning/clearance_tour.h"
 #include "server/request_validation.h"
 #include "server/status_mapping.h"
 #include "server/untrusted_text.h"
@@ -28,6 +31,18 @@ absl::StatusOr<std::shared_ptr<const PreparedMap>> Grown(const PreparedMap& prep
   auto map = ClearanceMap(prepared.map(), c);
   if (!map.ok()) return map.status();
   return PreparedMap::Create(*map, {}, stop);
+}
+
+// A tour that could not be planned for `status`: its outcome (stopped, bad
+// input, else the grown map could not be prepared: PLANNER_UNAVAILABLE).
+TourResult FailedTour(const absl::Status& status) {
+  TourResult r;
+  r.outcome = absl::IsDeadlineExceeded(status)  ? PlanOutcome::kDeadlineExceeded
+              : absl::IsCancelled(status)       ? PlanOutcome::kCancelled
+              : absl::IsInvalidArgument(status) ? PlanOutcome::kInvalidArgument
+                                                : PlanOutcome::kPlannerUnavailable;
+  r.message = std::string(status.message());
+  return r;
 }
 
 }  // namespace
@@ -58,20 +73,12 @@ grpc::Status PlanClearancePath(const PreparedMap& prepared, const v1::PlanPathRe
 TourResult PlanClearanceTour(const PreparedMap& prepared, const TourRequest& tour, double c,
                              const StopCondition& stop, v1::PlanPathResponse* out) {
   auto grown = Grown(prepared, c, stop);
-  if (grown.ok()) {
-    TourResult r = PlanTour(**grown, tour, stop);
-    if (r.ok()) return r;
-  }
-  TourResult r = PlanTour(prepared, tour, stop);
-  if (!r.path.empty()) {
-    ClearancePassage whole;
-    whole.last_vertex = static_cast<int>(r.path.size()) - 1;
-    whole.from = r.path.front();
-    whole.to = r.path.back();
-    whole.clearance = MinClearance(prepared.map(), r.path).clearance;
-    AddPassage(whole, out);
-  }
-  return r;
+  absl::StatusOr<ClearanceTourResult> r =
+      grown.ok() ? PlanTourWithClearance(prepared, **grown, tour, c, stop)
+                 : absl::StatusOr<ClearanceTourResult>(grown.status());
+  if (!r.ok()) return FailedTour(r.status());
+  for (const ClearancePassage& f : r->fallbacks) AddPassage(f, out);
+  return std::move(r->tour);
 }
 
 }  // namespace dpnav::server

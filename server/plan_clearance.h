@@ -1,7 +1,7 @@
 // PlanPath with min_clearance: the map grown by the clearance is prepared for
 // the request (ClearanceMap, not cached), then core's PlanWithClearance (or
-// a tour on the grown map, else on the map itself) answers, the fallback
-// passages into the response. Plain functions: thread-safe.
+// PlanTourWithClearance for tours) answers, the fallback passages into the
+// response. Plain functions: thread-safe.
 #ifndef DPNAV_SERVER_PLAN_CLEARANCE_H_
 #define DPNAV_SERVER_PLAN_CLEARANCE_H_
 
@@ -21,8 +21,9 @@ grpc::Status PlanClearancePath(const PreparedMap& prepared, const v1::PlanPathRe
                                const StopCondition& stop, int64_t queue_us,
                                v1::PlanPathResponse* response);
 
-// A tour with min_clearance > 0: on the grown map, else on `prepared` with
-// the whole path one fallback passage.
+// A tour with min_clearance > 0: core's PlanTourWithClearance (on the grown
+// map, else the tour on `prepared` stitched passage by passage), one
+// clearance_fallbacks entry per passage.
 TourResult PlanClearanceTour(const PreparedMap& prepared, const TourRequest& tour, double clearance,
                              const StopCondition& stop, v1::PlanPathResponse* response);
 
