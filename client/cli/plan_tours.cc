@@ -8,7 +8,12 @@
 //     {"id":k,"status":"OK","length":L,"path":[[x,y],...],"reached":n,
 //      "min_clearance":c,"time_us":t}
 //   (n = waypoints reached in order; an unreachable tour's path ends at the
-//   last one reached; a failed tour adds "message").
+//   last one reached; a failed tour adds "message"). With --min-clearance C
+//   the line adds "clearance_fallback":b,"fallbacks":[{"from":[x,y],
+//   "to":[x,y],"clearance":c},...]: the tour is planned on the map grown by
+//   C, else the tour on the map itself is stitched passage by passage
+//   (PlanTourWithClearance); each fallback is a stretch that keeps only c < C
+//   (b: there is one), in the same query coordinates as the path.
 //   stderr: one JSON line about the prepared map (and one-line errors).
 #include <cmath>
 #include <cstdio>
@@ -16,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -24,6 +30,8 @@
 #include "client/cli/commands.h"
 #include "client/cli/map_loading.h"
 #include "core/io/map_io.h"
+#include "core/planning/clearance_plan.h"
+#include "core/planning/clearance_tour.h"
 #include "core/planning/path_clearance.h"
 #include "core/planning/prepared_map.h"
 #include "core/planning/tour.h"
@@ -44,8 +52,8 @@ const std::vector<FlagSpec>& Specs() {
        "dp_plus or visibility: the joint exact search (default dp_plus); skeleton or dp: "
        "each leg alone through the regions' centres"},
       {"min-clearance", "C",
-       "keep at least C from obstacles: plan on the map grown by C, falling back to the map "
-       "itself when the tour needs a narrower passage"},
+       "keep at least C from obstacles and the border: plan on the map grown by C; where the "
+       "tour needs a narrower passage, only that passage keeps less (listed in \"fallbacks\")"},
       {"robot-radius", "R", "robot radius in world units (default 0)"},
       {"limit", "N", "plan only the first N tours"},
       {"unknown-is-free", "", "ROS maps: unknown cells count as free (default: blocked)"},
@@ -127,23 +135,48 @@ nlohmann::ordered_json PathJson(const Polyline& path, const Vec2& offset) {
 
 struct Maps {
   std::shared_ptr<const PreparedMap> plain;
-  std::shared_ptr<const PreparedMap> grown;  // By --min-clearance; may be null.
+  // ClearanceMap(plain's map, --min-clearance); null without the flag.
+  std::shared_ptr<const PreparedMap> grown;
+  double clearance = 0;
 };
 
-// Plans on the grown map first; the plain map when that fails.
-TourResult PlanOne(const Maps& maps, const TourRequest& req, bool* fell_back) {
-  *fell_back = false;
-  if (maps.grown != nullptr) {
-    TourResult r = PlanTour(*maps.grown, req);
-    if (r.ok()) return r;
-    *fell_back = true;
+// On the grown map first; else the tour on the plain map stitched passage by
+// passage (PlanTourWithClearance), the passages kept under C in `fallbacks`.
+TourResult PlanOne(const Maps& maps, const TourRequest& req,
+                   std::vector<ClearancePassage>* fallbacks) {
+  fallbacks->clear();
+  if (maps.grown == nullptr) return PlanTour(*maps.plain, req);
+  auto r = PlanTourWithClearance(*maps.plain, *maps.grown, req, maps.clearance);
+  if (!r.ok()) {  // Only for a bad clearance, which the flag check refuses.
+    TourResult failed;
+    failed.outcome = PlanOutcome::kInvalidArgument;
+    failed.message = std::string(r.status().message());
+    return failed;
   }
-  return PlanTour(*maps.plain, req);
+  *fallbacks = std::move(r->fallbacks);
+  return std::move(r->tour);
+}
+
+nlohmann::ordered_json PointJson(const Vec2& p, const Vec2& offset) {
+  return {p.x() - offset.x(), p.y() - offset.y()};
+}
+
+nlohmann::ordered_json FallbacksJson(const std::vector<ClearancePassage>& fallbacks,
+                                     const Vec2& offset) {
+  nlohmann::ordered_json arr = nlohmann::ordered_json::array();
+  for (const ClearancePassage& f : fallbacks) {
+    nlohmann::ordered_json p;
+    p["from"] = PointJson(f.from, offset);
+    p["to"] = PointJson(f.to, offset);
+    p["clearance"] = f.clearance;
+    arr.push_back(std::move(p));
+  }
+  return arr;
 }
 
 nlohmann::ordered_json TourLine(const Maps& maps, const ParsedTour& tour, const Vec2& offset) {
-  bool fell_back = false;
-  const TourResult r = PlanOne(maps, tour.request, &fell_back);
+  std::vector<ClearancePassage> fallbacks;
+  const TourResult r = PlanOne(maps, tour.request, &fallbacks);
   nlohmann::ordered_json line;
   line["id"] = tour.id;
   line["status"] = std::string(PlanOutcomeName(r.outcome));
@@ -155,7 +188,10 @@ nlohmann::ordered_json TourLine(const Maps& maps, const ParsedTour& tour, const 
   line["reached"] = r.reached;
   if (has_path) line["min_clearance"] = MinClearance(maps.plain->map(), r.path).clearance;
   line["time_us"] = r.total_us;
-  if (maps.grown != nullptr) line["clearance_fallback"] = fell_back;
+  if (maps.grown != nullptr) {
+    line["clearance_fallback"] = !fallbacks.empty();
+    line["fallbacks"] = FallbacksJson(fallbacks, offset);
+  }
   if (!r.ok()) line["message"] = r.message;
   return line;
 }
@@ -226,10 +262,12 @@ int RunPlanTours(int argc, char** argv) {
   Maps maps;
   maps.plain = loaded->prepared;
   if (*clearance > 0) {
-    prep.robot_radius = *radius + *clearance;
-    auto grown = PreparedMap::Create(loaded->map, prep);
+    auto grown_map = ClearanceMap(maps.plain->map(), *clearance);
+    if (!grown_map.ok()) return PrintError(kName, grown_map.status(), kExitError);
+    auto grown = PreparedMap::Create(*grown_map, {});
     if (!grown.ok()) return PrintError(kName, grown.status(), kExitError);
     maps.grown = *grown;
+    maps.clearance = *clearance;
     (void)maps.grown->refinement_visibility();
   }
   // The corner graph is built here (the server builds it at registration),
