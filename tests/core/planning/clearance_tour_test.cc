@@ -11,6 +11,7 @@
 #include <queue>
 #include <vector>
 
+#include "absl/time/time.h"
 #include "core/planning/prepared_map.h"
 #include "gtest/gtest.h"
 #include "testing/brute_force.h"
@@ -318,6 +319,26 @@ TEST(ClearanceTourTest, AWideWayNeedsNoFallback) {
   EXPECT_TRUE(r->fallbacks.empty());
   EXPECT_EQ(VisitedInOrder(r->tour.path, AllRegions(tour)), 4);
   EXPECT_GE(CheckFreeAndLeastOutside(w, *r), c - 1e-6);
+}
+
+TEST(ClearanceTourTest, StoppedIsTheTourOutcome) {
+  const RectWorld w = GapWorld();
+  const Maps m = Prepare(w, 5);
+  const StopCondition expired(absl::InfinitePast(), nullptr);
+  auto r = PlanTourWithClearance(*m.base, *m.grown, GapTour(), 5, expired);
+  if (r.ok()) {
+    EXPECT_EQ(r->tour.outcome, PlanOutcome::kDeadlineExceeded);
+    EXPECT_TRUE(r->fallbacks.empty());
+  } else {
+    EXPECT_EQ(r.status().code(), absl::StatusCode::kDeadlineExceeded);
+  }
+  const StopCondition cancelled(absl::InfiniteFuture(), [] { return true; });
+  auto c = PlanTourWithClearance(*m.base, *m.grown, GapTour(), 5, cancelled);
+  if (c.ok()) {
+    EXPECT_EQ(c->tour.outcome, PlanOutcome::kCancelled);
+  } else {
+    EXPECT_EQ(c.status().code(), absl::StatusCode::kCancelled);
+  }
 }
 
 TEST(ClearanceTourTest, BadClearanceIsInvalidArgument) {
