@@ -23,6 +23,10 @@ constexpr double kMinWidth = 420;
 constexpr const char* kPalette[] = {"#e69f00", "#0072b2", "#d55e00", "#009e73",
                                     "#cc79a7", "#56b4e9", "#f0e442", "#000000"};
 
+// The band under a path's narrow stretches.
+constexpr char kNarrowColor[] = "#ff00ff";
+constexpr char kNarrowOpacity[] = "0.3";
+
 // A number for an SVG attribute: two decimals, trailing zeros dropped.
 std::string Num(double v) {
   if (std::abs(v) < 0.005) return "0";
@@ -199,6 +203,9 @@ absl::Status Validate(const RenderInput& input, const RenderOptions& options) {
   for (const RenderPath& path : input.paths) {
     for (const Vec2& p : path.points) DPNAV_RETURN_IF_ERROR(CheckPoint(p, "render: a path point"));
   }
+  for (const NarrowStretch& n : input.narrow) {
+    for (const Vec2& p : n.points) DPNAV_RETURN_IF_ERROR(CheckPoint(p, "render: a narrow point"));
+  }
   if (input.start) DPNAV_RETURN_IF_ERROR(CheckPoint(*input.start, "render: start"));
   if (input.goal) DPNAV_RETURN_IF_ERROR(CheckPoint(*input.goal, "render: goal"));
   if (input.order) DPNAV_RETURN_IF_ERROR(ValidateOrder(*input.order));
@@ -229,6 +236,12 @@ std::vector<LegendLine> LegendLines(const RenderInput& input, const RenderOption
     legend.push_back({swatch, absl::StrCat(path.label.empty() ? "path" : path.label, ": length ",
                                            Len(PathLength(path.points), options.units), ", ",
                                            path.points.size(), " points")});
+  }
+  if (const size_t narrow = input.narrow.size(); narrow > 0) {
+    legend.push_back(
+        {absl::StrCat("stroke=\"", kNarrowColor, "\" stroke-width=\"10\" stroke-opacity=\"",
+                      kNarrowOpacity, "\""),
+         absl::StrCat("narrower than the clearance asked: ", narrow, " passages")});
   }
   if (!input.iterations.empty()) {
     legend.push_back({"stroke=\"#6a51a3\" stroke-width=\"1.5\" stroke-opacity=\"0.6\"",
@@ -270,6 +283,18 @@ void AppendIterations(const std::vector<Polyline>& iterations, const Frame& fram
         absl::StrCat(" data-iteration=\"", k + 1, "\" stroke-opacity=\"", Num(opacity), "\""), out);
   }
   absl::StrAppend(out, "</g>\n");
+}
+
+// The narrow stretches, drawn before (under) every path.
+void AppendNarrow(const std::vector<NarrowStretch>& narrow, const Frame& frame, std::string* out) {
+  for (const NarrowStretch& n : narrow) {
+    AppendPolyline(
+        n.points, frame, "narrow",
+        absl::StrCat(" data-label=\"", XmlEscape(n.label), "\" fill=\"none\" stroke=\"",
+                     kNarrowColor, "\" stroke-width=\"14\" stroke-opacity=\"", kNarrowOpacity,
+                     "\" stroke-linejoin=\"round\" stroke-linecap=\"round\""),
+        out);
+  }
 }
 
 void AppendPaths(const std::vector<RenderPath>& paths, const std::vector<std::string>& colors,
@@ -434,6 +459,7 @@ absl::StatusOr<std::string> RenderSvg(const RenderInput& input, const RenderOpti
     AppendSkeleton(*input.skeleton, frame, options.draw_skeleton_vertices, &out);
   }
   AppendIterations(input.iterations, frame, &out);
+  AppendNarrow(input.narrow, frame, &out);
   AppendPaths(input.paths, colors, frame, &out);
   if (input.order) AppendOrder(*input.order, frame, &out);
   AppendStartAndGoal(input, frame, &out);

@@ -15,6 +15,7 @@
 //   path.skeleton-arcs       all arcs (one element), circle.skeleton-vertex each
 //   polyline.iteration       one per DP iteration
 //   polyline.path            one per path, with data-label
+//   polyline.narrow          one per NarrowStretch (data-label: its path's)
 //   circle.start, circle.goal, g.legend (text lines), text.title
 //   orders (RenderInput::order): ellipse.deviation per waypoint region (a disc
 //   or an ellipse), circle.waypoint per waypoint, path.arc per arc of a
@@ -53,6 +54,13 @@ struct RenderPath {
   bool dashed = false;
 };
 
+// A stretch of a path drawn under it as a wide translucent band: a passage
+// that keeps less than the clearance asked for.
+struct NarrowStretch {
+  std::string label;  // The path's label.
+  Polyline points;
+};
+
 // Cells of `raster` whose value is nonzero are filled (its `free` vector is
 // read as "set"): the thinning image after N iterations, skeleton pixels.
 struct RenderRaster {
@@ -80,6 +88,7 @@ struct RenderInput {
   std::vector<RenderRaster> rasters;        // Drawn in order, above the obstacles.
   std::vector<Polyline> iterations;         // DP iterations, first to last, drawn fading.
   std::vector<RenderPath> paths;            // Initial path first, final path last.
+  std::vector<NarrowStretch> narrow;        // Drawn under all paths.
   std::optional<Vec2> start;
   std::optional<Vec2> goal;
   std::string title;               // Empty = the map's name.

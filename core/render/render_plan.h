@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/planning/clearance_plan.h"
 #include "core/planning/collision.h"
 #include "core/planning/plan_types.h"
 #include "core/planning/prepared_map.h"
@@ -38,20 +39,37 @@ struct PictureRequest {
   bool iterations = false;  // Also the DP iterations from the skeleton path.
   int max_iterations_drawn = 40;
   std::string units;  // For the notes.
+  // At most one non-zero: the planners' paths (not the skeleton path) are
+  // planned keeping this clearance (PlanWithClearance on the map grown by
+  // min_clearance, prepared once; PlanWithClearanceWeight), their fallback
+  // passages drawn under them.
+  double min_clearance = 0;
+  double clearance_weight = 0;
+};
+
+// What a clearance-planned path got (PictureRequest::min_clearance or
+// clearance_weight): the clearance asked for and the passages narrower.
+struct PictureClearance {
+  double target = 0;
+  std::vector<ClearancePassage> fallbacks;
 };
 
 struct PicturePaths {
   std::vector<RenderPath> paths;
+  std::vector<NarrowStretch> narrow;  // The drawn paths' fallback passages.
   std::vector<Polyline> iterations;
   std::vector<std::string> notes;   // Failed planners, DP settings.
   std::vector<PlanResult> results;  // Skeleton first, then one per planner.
+  // With a clearance asked for: one per result (the skeleton's empty).
+  std::vector<PictureClearance> clearance;
 };
 
 // The colour dpnav's pictures use for a planner.
 std::string PlannerColor(PlannerKind kind);
 
-// Plans with Plan() for each planner. A planner that finds no path adds a
-// note and no path; INVALID_ARGUMENT for bad DP options.
+// Plans with Plan() for each planner (with the clearance, when asked). A
+// planner that finds no path adds a note and no path; INVALID_ARGUMENT for
+// bad DP options or clearance fields.
 absl::StatusOr<PicturePaths> PlanPicturePaths(const PreparedMap& map, const PictureRequest& request,
                                               const StopCondition& stop = {});
 

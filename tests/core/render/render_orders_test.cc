@@ -91,6 +91,38 @@ TEST(RenderOrdersTest, DrawsWaypointsDeviationsArcsAndTheClearancePoint) {
   EXPECT_EQ(std::stod(doc.by_class.at("min-clearance")[0].at("data-clearance")), 0);
 }
 
+// A narrow stretch (a passage narrower than a wanted clearance) is one
+// polyline.narrow under the paths, at the documented scale with y up, and a
+// legend line counts them; a non-finite point is refused.
+TEST(RenderOrdersTest, NarrowStretchesAreBandsUnderThePaths) {
+  RectWorld w;
+  w.width = 100;
+  w.height = 50;
+  const Map map = w;
+  RenderInput in;
+  in.map = &map;
+  in.paths.push_back({"dp_plus", {Vec2(10, 10), Vec2(50, 25), Vec2(90, 10)}, "", false});
+  in.narrow.push_back({"dp_plus", {Vec2(10, 10), Vec2(50, 25)}});
+  RenderOptions ro;
+  ro.size_px = 800;
+  auto svg = RenderSvg(in, ro);
+  ASSERT_TRUE(svg.ok()) << svg.status();
+  const testing::ParsedSvg doc = testing::ParseSvgText(*svg);
+  ASSERT_TRUE(doc.ok) << doc.error;
+  ASSERT_EQ(doc.Count("narrow"), 1u);
+  const auto& band = doc.by_class.at("narrow")[0];
+  EXPECT_EQ(band.at("data-label"), "dp_plus");
+  double x0, y0, x1, y1;
+  ASSERT_EQ(std::sscanf(band.at("points").c_str(), "%lf,%lf %lf,%lf", &x0, &y0, &x1, &y1), 4);
+  const double scale = 800.0 / 100;
+  EXPECT_NEAR(x1 - x0, 40 * scale, 0.011);
+  EXPECT_NEAR(y1 - y0, -15 * scale, 0.011);  // y up: higher in the world is higher up.
+  EXPECT_LT(svg->find("class=\"narrow\""), svg->find("class=\"path\""));
+  EXPECT_NE(doc.text.find("narrower than the clearance asked: 1 passages"), std::string::npos);
+  in.narrow[0].points[1] = Vec2(std::nan(""), 1);
+  EXPECT_EQ(RenderSvg(in, ro).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST(RenderOrdersTest, MalformedOrderIsInvalidArgument) {
   RectWorld w;
   w.width = 10;
