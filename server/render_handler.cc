@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "core/planning/path_clearance.h"
 #include "core/planning/status_macros.h"
 #include "core/render/render.h"
 #include "core/render/render_plan.h"
@@ -108,6 +109,8 @@ PictureRequest PictureRequestFor(const v1::RenderPathRequest& request) {
                                      ? static_cast<int>(kRenderDefaultIterationsDrawn)
                                      : static_cast<int>(request.iterations_drawn());
   picture.units = request.units();
+  picture.min_clearance = request.min_clearance();
+  picture.clearance_weight = request.clearance_weight();
   return picture;
 }
 
@@ -120,6 +123,17 @@ RenderOptions RenderOptionsFor(const v1::RenderPathRequest& request) {
   options.draw_skeleton_vertices = !request.has_show_vertices() || request.show_vertices();
   options.units = request.units();
   return options;
+}
+
+// The clearance figures of the k-th path (planned with a clearance).
+void SetClearance(const PreparedMap& prepared, const PicturePaths& planned, size_t k,
+                  v1::RenderedPath* out) {
+  if (k == 0 || k >= planned.clearance.size()) return;
+  const PictureClearance& c = planned.clearance[k];
+  out->set_clearance_target(c.target);
+  out->set_clearance_fallbacks(static_cast<uint32_t>(c.fallbacks.size()));
+  const PlanResult& r = planned.results[k];
+  if (r.ok()) out->set_min_clearance(MinClearance(prepared.map(), r.path).clearance);
 }
 
 }  // namespace
@@ -156,6 +170,7 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
     out->set_length(r.ok() ? r.length : 0);
     out->set_points(static_cast<uint32_t>(r.ok() ? r.path.size() : 0));
     out->set_plan_us(static_cast<int64_t>(r.total_us));
+    SetClearance(prepared, *planned, k, out);
   }
   for (const Polyline& it : planned->iterations) response->add_iteration_lengths(PathLength(it));
   if (StopReason why = stop.Check(); why != StopReason::kNone) {
@@ -167,6 +182,7 @@ grpc::Status RenderPathOnMap(const PreparedMap& prepared, const v1::RenderPathRe
 
   RenderInput input = RenderInputFor(prepared);
   input.paths = std::move(planned->paths);
+  input.narrow = std::move(planned->narrow);
   input.iterations = std::move(planned->iterations);
   input.notes = std::move(planned->notes);
   input.start = picture.start;

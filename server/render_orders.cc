@@ -4,6 +4,7 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "core/planning/clearance_dial.h"
 #include "core/planning/path_arcs.h"
 #include "core/planning/path_clearance.h"
 #include "core/planning/tour.h"
@@ -34,6 +35,13 @@ absl::Status CheckRenderOrder(const v1::RenderPathRequest& r) {
   if ((r.has_start_heading() && !std::isfinite(r.start_heading())) ||
       (r.has_goal_heading() && !std::isfinite(r.goal_heading()))) {
     return absl::InvalidArgumentError("headings must be finite");
+  }
+  if (!std::isfinite(r.min_clearance()) || r.min_clearance() < 0) {
+    return absl::InvalidArgumentError("min_clearance must be finite and >= 0");
+  }
+  if (absl::Status s = CheckClearanceWeight(r.clearance_weight()); !s.ok()) return s;
+  if (r.min_clearance() != 0 && r.clearance_weight() != 0) {
+    return absl::InvalidArgumentError("set min_clearance or clearance_weight, not both");
   }
   return absl::OkStatus();
 }

@@ -13,7 +13,8 @@
 namespace dpnav::server {
 
 // INVALID_ARGUMENT for more than kMaxTourWaypoints waypoints, non-finite or
-// negative values.
+// negative values, a clearance_weight outside [0, 1], or both min_clearance
+// and clearance_weight set.
 absl::Status CheckRenderOrder(const v1::RenderPathRequest& request);
 
 // With waypoints: the tour planned (dp_plus) and appended to input->paths as

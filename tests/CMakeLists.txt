@@ -120,6 +120,9 @@ endif()
 if(TARGET server_render_orders_test)
   target_link_libraries(server_render_orders_test PRIVATE EXPAT::EXPAT)
 endif()
+if(TARGET server_render_clearance_test)
+  target_link_libraries(server_render_clearance_test PRIVATE EXPAT::EXPAT)
+endif()
 
 # The layout's walls (docs/ARCHITECTURE.md): private internal/ headers and the
 # direction of dependencies, checked on the sources.
