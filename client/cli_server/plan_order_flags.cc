@@ -33,6 +33,22 @@ absl::StatusOr<double> GetNonNegative(const ParsedFlags& flags, absl::string_vie
   return *v;
 }
 
+// --min-clearance and --clearance-weight (in [0, 1]), at most one of them.
+template <typename Request>
+absl::Status AddClearanceFlags(const ParsedFlags& flags, Request* request) {
+  auto clearance = GetNonNegative(flags, "min-clearance");
+  if (!clearance.ok()) return clearance.status();
+  auto weight = GetNonNegative(flags, "clearance-weight");
+  if (!weight.ok()) return weight.status();
+  if (*weight > 1) return absl::InvalidArgumentError("--clearance-weight must be in [0, 1]");
+  if (*clearance > 0 && *weight > 0) {
+    return absl::InvalidArgumentError("give --min-clearance or --clearance-weight, not both");
+  }
+  request->set_min_clearance(*clearance);
+  request->set_clearance_weight(*weight);
+  return absl::OkStatus();
+}
+
 // The flags plan and render share: --via (repeatable), --turning-radius,
 // --start-heading, --goal-heading.
 template <typename Request>
@@ -58,9 +74,7 @@ absl::Status AddSharedOrderFlags(const ParsedFlags& flags, Request* request) {
 
 absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* request) {
   if (absl::Status s = AddSharedOrderFlags(flags, request); !s.ok()) return s;
-  auto clearance = GetNonNegative(flags, "min-clearance");
-  if (!clearance.ok()) return clearance.status();
-  request->set_min_clearance(*clearance);
+  if (absl::Status s = AddClearanceFlags(flags, request); !s.ok()) return s;
   auto speed = GetNonNegative(flags, "speed");
   if (!speed.ok()) return speed.status();
   request->set_speed(*speed);
@@ -72,16 +86,7 @@ absl::Status AddOrderFlags(const ParsedFlags& flags, v1::PlanPathRequest* reques
 
 absl::Status AddRenderOrderFlags(const ParsedFlags& flags, v1::RenderPathRequest* request) {
   if (absl::Status s = AddSharedOrderFlags(flags, request); !s.ok()) return s;
-  if (flags.Has("min-clearance")) {
-    // RenderPath has no clearance to plan for: say so rather than drop it.
-    auto clearance = GetNonNegative(flags, "min-clearance");
-    if (!clearance.ok()) return clearance.status();
-    if (*clearance > 0) {
-      return absl::InvalidArgumentError(
-          "--min-clearance: render does not plan for a clearance; --show-clearance marks the "
-          "drawn path's least-clearance point (plan --min-clearance plans with one)");
-    }
-  }
+  if (absl::Status s = AddClearanceFlags(flags, request); !s.ok()) return s;
   request->set_show_clearance(flags.Has("show-clearance"));
   return absl::OkStatus();
 }
@@ -89,13 +94,14 @@ absl::Status AddRenderOrderFlags(const ParsedFlags& flags, v1::RenderPathRequest
 bool IsOrder(const v1::PlanPathRequest& r) {
   return r.waypoints_size() > 0 || r.has_goal_heading() || r.speed() != 0 ||
          r.acceleration() != 0 || r.turning_radius() != 0 || r.has_start_heading() ||
-         r.min_clearance() != 0;
+         r.min_clearance() != 0 || r.clearance_weight() != 0;
 }
 
 void PrintOrderSummary(const v1::PlanPathResponse& r) {
   std::printf("# waypoints reached %d, min clearance %.6g at (%.6g, %.6g)", r.waypoints_reached(),
               r.min_clearance(), r.min_clearance_at().x(), r.min_clearance_at().y());
   if (r.arrival_s_size() > 0) std::printf(", eta %.6g s", r.eta_s());
+  if (r.clearance_target() != 0) std::printf(", clearance target %.6g", r.clearance_target());
   std::printf("\n");
   for (const v1::ClearancePassage& f : r.clearance_fallbacks()) {
     std::printf("# clearance fallback: vertices %d..%d keep %.6g\n", f.first_vertex(),
@@ -122,6 +128,7 @@ void AddOrderJson(const v1::PlanPathResponse& r, nlohmann::ordered_json* line) {
     (*line)["headings"] = std::move(h);
   }
   if (r.arrival_s_size() > 0) (*line)["eta_s"] = r.eta_s();
+  if (r.clearance_target() != 0) (*line)["clearance_target"] = r.clearance_target();
   if (r.clearance_fallbacks_size() > 0) {
     nlohmann::ordered_json f = nlohmann::ordered_json::array();
     for (const v1::ClearancePassage& p : r.clearance_fallbacks()) {

@@ -60,7 +60,12 @@ std::vector<FlagSpec> RemoteRenderFlagSpecs() {
       {"start-heading", "DEG", "the heading at the start, degrees (with --turning-radius)"},
       {"goal-heading", "DEG", "the heading at the goal, degrees (with --turning-radius)"},
       {"show-clearance", "", "mark the last path's least-clearance point"},
-      {"min-clearance", "C", "not for render (plan --min-clearance); an error when C > 0"},
+      {"min-clearance", "C",
+       "plan the drawn planners' paths keeping C off obstacles where the map allows; narrower "
+       "passages drawn as a band"},
+      {"clearance-weight", "W",
+       "plan them with the clearance/length dial W in [0, 1] (W times the skeleton route's "
+       "greatest clearance); not with --min-clearance"},
   };
 }
 
@@ -162,6 +167,11 @@ nlohmann::ordered_json RenderInfo(const v1::RenderPathRequest& request, const st
     if (p.outcome() == v1::OUTCOME_OK) {
       j["length"] = p.length();
       j["points"] = p.points();
+      if (request.min_clearance() > 0 || request.clearance_weight() > 0) {
+        j["clearance_target"] = p.clearance_target();
+        j["min_clearance"] = p.min_clearance();
+        j["clearance_fallbacks"] = p.clearance_fallbacks();
+      }
     } else {
       j["message"] = p.message();
     }

@@ -229,7 +229,10 @@ const std::vector<ServerCommand>& Commands() {
         {"turning-radius", "R", "replace corners by arcs of radius R that stay free"},
         {"start-heading", "DEG", "the heading at the start, degrees (with --turning-radius)"},
         {"min-clearance", "C",
-         "keep C off obstacles where the map allows; narrower passages listed"}},
+         "keep C off obstacles where the map allows; narrower passages listed"},
+        {"clearance-weight", "W",
+         "the clearance/length dial in [0, 1]: keep W times the skeleton route's greatest "
+         "clearance where it fits; not with --min-clearance"}},
        RunPlan},
       {"health", "[--service NAME]", 0, {{"service", "NAME", "(default: the server)"}}, RunHealth},
       {"render", kRemoteRenderArgs, 0, RemoteRenderFlagSpecs(), RunRemoteRender},

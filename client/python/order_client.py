@@ -8,9 +8,10 @@ asks ValidatePath whether the answer is free, and prints one JSON object: the
 outcome, the length, how many waypoints were reached, the least clearance and
 where, the ETA, the arcs of the driven curve and the path. With --render it
 also asks RenderPath for the order's picture (waypoints, deviation shapes,
-arcs, least-clearance point) and writes it; RenderPath plans the tour itself
-and has no clearance field, so with --min-clearance the drawn tour can differ
-from the printed path.
+arcs, least-clearance point) and writes it. RenderPath plans its dp_plus path
+with the same --min-clearance or --clearance-weight (its narrower passages
+drawn as a band) but the tour through the waypoints it draws plainly, so with
+--via and a clearance the drawn tour can differ from the printed path.
 
   PYTHONPATH=build/client/python/gen python3 client/python/order_client.py \\
       --target 127.0.0.1:50051 --map examples/maps/warehouse.json \\
@@ -18,10 +19,13 @@ from the printed path.
       --start-heading 90 --goal-heading 0 --turning-radius 300 --min-clearance 200 \\
       --speed 1000 --render order.svg
 
---via takes X,Y (through the point), X,Y,R (a disc) or X,Y,RX,RY (an
-ellipse); headings are degrees (0 = +x, counter-clockwise). Exit status: 0
-when the order was planned, reached every waypoint and the path is valid; 1
-otherwise (a server error is one line on stderr); 2 for bad arguments.
+--clearance-weight W (in [0, 1], not with --min-clearance) is the
+clearance/length dial: keep W times the skeleton route's greatest clearance
+where it fits. --via takes X,Y (through the point), X,Y,R (a disc) or
+X,Y,RX,RY (an ellipse); headings are degrees (0 = +x, counter-clockwise).
+Exit status: 0 when the order was planned, reached every waypoint and the
+path is valid; 1 otherwise (a server error is one line on stderr); 2 for bad
+arguments.
 """
 
 import argparse
@@ -77,6 +81,13 @@ def non_negative(text):
     return v
 
 
+def fraction(text):
+    v = non_negative(text)
+    if v > 1:
+        raise argparse.ArgumentTypeError(f"expected a number in [0, 1], got {text!r}")
+    return v
+
+
 def heading(text):
     try:
         v = float(text)
@@ -91,7 +102,7 @@ def order_request(args, map_id):
     request = dpnav_pb2.PlanPathRequest(
         map_id=map_id, start=args.start, goal=args.goal, waypoints=args.via,
         turning_radius=args.turning_radius, min_clearance=args.min_clearance,
-        speed=args.speed, acceleration=args.acceleration)
+        clearance_weight=args.clearance_weight, speed=args.speed, acceleration=args.acceleration)
     if args.start_heading is not None:
         request.start_heading = args.start_heading
     if args.goal_heading is not None:
@@ -100,10 +111,11 @@ def order_request(args, map_id):
 
 
 def render_request(args, map_id):
-    """The order's picture: the same waypoints, radius and headings."""
+    """The order's picture: the same waypoints, radius, headings and clearance."""
     request = dpnav_pb2.RenderPathRequest(
         map_id=map_id, start=args.start, goal=args.goal, planners=[dpnav_pb2.PLANNER_DP_PLUS],
         waypoints=args.via, turning_radius=args.turning_radius, show_clearance=True,
+        min_clearance=args.min_clearance, clearance_weight=args.clearance_weight,
         format=(dpnav_pb2.IMAGE_FORMAT_PNG if args.render.lower().endswith(".png")
                 else dpnav_pb2.IMAGE_FORMAT_SVG))
     if args.start_heading is not None:
@@ -155,6 +167,8 @@ def parse_args():
     parser.add_argument("--goal-heading", type=heading, metavar="DEG")
     parser.add_argument("--turning-radius", type=non_negative, default=0.0, metavar="R")
     parser.add_argument("--min-clearance", type=non_negative, default=0.0, metavar="C")
+    parser.add_argument("--clearance-weight", type=fraction, default=0.0, metavar="W",
+                        help="the clearance/length dial in [0, 1]")
     parser.add_argument("--speed", type=non_negative, default=0.0, metavar="V")
     parser.add_argument("--acceleration", type=non_negative, default=0.0, metavar="A")
     parser.add_argument("--render", metavar="FILE", help="also write the picture (.svg or .png)")
@@ -162,6 +176,8 @@ def parse_args():
                         help="bearer token (default: $DPNAV_TOKEN)")
     parser.add_argument("--deadline", type=float, default=30.0, help="seconds per call")
     args = parser.parse_args()
+    if args.min_clearance > 0 and args.clearance_weight > 0:
+        parser.error("give --min-clearance or --clearance-weight, not both")
     if args.render and not args.render.lower().endswith((".svg", ".png")):
         parser.error("--render: the file must end in .svg or .png")
     return args

@@ -3,16 +3,20 @@
 // --start-heading gives the arcs (each of the asked radius, the first
 // starting at the start), the driven length and the kept corners in --json
 // and as "arc" lines in text; --min-clearance gives the path and its
+// fallbacks; --clearance-weight the dial's clearance target, kept (by this
+// file's own distance to the warehouse's boxes) outside the listed
 // fallbacks; malformed values are one error line and a non-zero exit.
 #include <cmath>
 #include <string>
 
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "core/io/map_io.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/server.h"
 #include "tests/client/client_test_util.h"
+#include "tests/testing/order_check.h"
 
 namespace dpnav {
 namespace {
@@ -78,6 +82,53 @@ TEST_F(CliDriveFlagsTest, MinClearanceIsSentAndAnswered) {
   EXPECT_TRUE(line["min_clearance"].get<double>() >= 300 - 1e-6 ||
               line.contains("clearance_fallbacks"))
       << r.out;
+}
+
+TEST_F(CliDriveFlagsTest, ClearanceWeightIsSentAndItsTargetKept) {
+  auto r = Dpnav({"plan", "--map", id_, "--from", "500,500", "--to", "19500,11500",
+                  "--clearance-weight", "0.5", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto line = nlohmann::json::parse(r.out);
+  EXPECT_EQ(line["status"], "OK");
+  ASSERT_TRUE(line.contains("clearance_target")) << r.out;
+  const double target = line["clearance_target"].get<double>();
+  EXPECT_GT(target, 0);
+  std::vector<Vec2> path;
+  for (const auto& p : line["path"]) path.push_back(Vec2(p[0].get<double>(), p[1].get<double>()));
+  ASSERT_GE(path.size(), 2u);
+  std::vector<bool> in(path.size(), false);
+  if (line.contains("clearance_fallbacks")) {
+    for (const auto& f : line["clearance_fallbacks"]) {
+      for (int k = f[0].get<int>(); k < f[1].get<int>(); ++k) in.at(k) = true;
+    }
+  }
+  auto world = ReadMapFile(SourcePath("examples/maps/warehouse.json"));
+  ASSERT_TRUE(world.ok()) << world.status();
+  const RectWorld& rect = std::get<RectWorld>(*world);
+  for (size_t k = 0; k + 1 < path.size(); ++k) {
+    if (in[k]) continue;
+    EXPECT_GE(dpnav::testing::FreePathClearance(rect, {path[k], path[k + 1]}), target - 1e-6) << k;
+  }
+  // Text output: the summary line names the target.
+  r = Dpnav({"plan", "--map", id_, "--from", "500,500", "--to", "19500,11500", "--clearance-weight",
+             "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("clearance target "), std::string::npos) << r.out;
+}
+
+TEST_F(CliDriveFlagsTest, BadClearanceWeightIsOneErrorLine) {
+  for (const std::vector<std::string>& flags : std::vector<std::vector<std::string>>{
+           {"--clearance-weight", "1.5"},
+           {"--clearance-weight", "nan"},
+           {"--clearance-weight", "0.5", "--min-clearance", "3"}}) {
+    std::vector<std::string> args = {"plan",    "--map", id_,          "--from",
+                                     "500,500", "--to",  "19500,11500"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    auto r = Dpnav(args);
+    EXPECT_EQ(r.exit_code, 2) << flags[1];
+    EXPECT_EQ(CountLines(r.err), 1) << flags[1] << ": " << r.err;
+    EXPECT_NE(r.err.find("--clearance-weight"), std::string::npos) << r.err;
+  }
 }
 
 TEST_F(CliDriveFlagsTest, BadValuesAreOneErrorLine) {

@@ -6,8 +6,11 @@
 // least-clearance mark must sit where the order put it, the drawn tour must
 // visit each deviation region in order (point-to-polyline distance computed
 // here) and the clearance mark must agree with a brute-force distance to the
-// map's boxes. Malformed values are one error line and exit 2; the server's
-// waypoint limit is one line and exit 1.
+// map's boxes. With --min-clearance / --clearance-weight the drawn dp_plus
+// path's least clearance (computed here) is the one its JSON entry reports,
+// the clearance asked for is kept where no passage is drawn. Malformed values
+// are one error line and exit 2; the server's waypoint limit is one line and
+// exit 1.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -20,6 +23,7 @@
 #include "absl/strings/strip.h"
 #include "core/io/map_io.h"
 #include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
 #include "server/server.h"
 #include "tests/client/client_test_util.h"
 #include "tests/testing/order_check.h"
@@ -205,6 +209,46 @@ TEST_F(CliRenderOrdersTest, OrderLayerIsDrawnWhereAsked) {
   EXPECT_LE(on_tour, kWorldTol);
 }
 
+TEST_F(CliRenderOrdersTest, ClearanceFlagsPlanTheDrawnPath) {
+  auto world = ReadMapFile(SourcePath("examples/maps/warehouse.json"));
+  ASSERT_TRUE(world.ok()) << world.status();
+  const RectWorld& rect = std::get<RectWorld>(*world);
+  for (const std::vector<std::string>& flags : std::vector<std::vector<std::string>>{
+           {"--min-clearance", "200"}, {"--clearance-weight", "0.5"}}) {
+    const std::string out = dir_.File("clearance.svg");
+    auto args = RenderArgs(out);
+    args.insert(args.end(), {flags[0], flags[1], "--size", "1000", "--no-skeleton"});
+    auto r = Dpnav(args);
+    ASSERT_EQ(r.exit_code, 0) << flags[0] << ": " << r.err;
+    const auto info = nlohmann::json::parse(r.out);
+    const nlohmann::json* entry = nullptr;
+    for (const auto& p : info["paths"]) {
+      if (p["label"] == "dp_plus") entry = &p;
+    }
+    ASSERT_NE(entry, nullptr) << r.out;
+    ASSERT_EQ((*entry)["status"], "OK") << r.out;
+    const double target = (*entry)["clearance_target"].get<double>();
+    if (flags[0] == "--min-clearance") {
+      EXPECT_EQ(target, 200);
+    }
+    EXPECT_GT(target, 0);
+    const ParsedSvg svg = ParseSvgText(ReadWholeFile(out));
+    ASSERT_TRUE(svg.ok) << svg.error;
+    const Frame f = FrameFrom(svg);
+    std::vector<Vec2> path;
+    for (const Attrs& p : svg.by_class.at("path")) {
+      if (p.at("data-label") == "dp_plus") path = WorldPoints(f, Numbers(p.at("points")));
+    }
+    ASSERT_GE(path.size(), 2u);
+    const double least = dpnav::testing::FreePathClearance(rect, path);
+    EXPECT_NEAR((*entry)["min_clearance"].get<double>(), least, kWorldTol) << flags[0];
+    EXPECT_EQ((*entry)["clearance_fallbacks"].get<size_t>(), svg.Count("narrow")) << flags[0];
+    if (svg.Count("narrow") == 0) {
+      EXPECT_GE(least, target - kWorldTol) << flags[0];
+    }
+  }
+}
+
 TEST_F(CliRenderOrdersTest, WithoutOrderFlagsNoOrderLayer) {
   const std::string out = dir_.File("plain.svg");
   auto r = Dpnav(RenderArgs(out));
@@ -219,10 +263,12 @@ TEST_F(CliRenderOrdersTest, WithoutOrderFlagsNoOrderLayer) {
 TEST_F(CliRenderOrdersTest, BadValuesAreOneErrorLine) {
   const std::string out = dir_.File("bad.svg");
   const std::vector<std::vector<std::string>> bad = {
-      {"--via", "1,2,3,4,5"},     {"--via", "1,x"},           {"--via", "7000,6000,-3"},
-      {"--via", "1,2,inf"},       {"--turning-radius", "-1"}, {"--turning-radius", "nan"},
-      {"--start-heading", "nan"}, {"--goal-heading", "abc"},  {"--min-clearance", "100"},
-      {"--min-clearance", "-1"},
+      {"--via", "1,2,3,4,5"},        {"--via", "1,x"},
+      {"--via", "7000,6000,-3"},     {"--via", "1,2,inf"},
+      {"--turning-radius", "-1"},    {"--turning-radius", "nan"},
+      {"--start-heading", "nan"},    {"--goal-heading", "abc"},
+      {"--clearance-weight", "1.5"}, {"--min-clearance", "-1"},
+      {"--clearance-weight", "nan"},
   };
   for (const auto& flags : bad) {
     auto args = RenderArgs(out);

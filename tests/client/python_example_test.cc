@@ -244,6 +244,8 @@ TEST(PythonExampleTest, OrderClientPlansAnOrderAndDrawsIt) {
   EXPECT_EQ(svg.Count("deviation"), 2u) << "a disc and an ellipse; none for the point";
   EXPECT_GE(svg.Count("arc"), 1u);
   EXPECT_EQ(svg.Count("min-clearance"), 1u);
+  // RenderPath planned its dp_plus path for the same clearance (its note).
+  EXPECT_NE(svg.text.find("dp_plus: clearance 200"), std::string::npos) << svg.text;
 
   // Bad arguments: exit 2 naming the flag, before any call.
   r = RunCommand({"/usr/bin/env", "PYTHONPATH=" + gen, python,
