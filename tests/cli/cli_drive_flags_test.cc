@@ -15,6 +15,7 @@
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/server.h"
+#include "tests/cli/cli_loopback_fixture.h"
 #include "tests/client/client_test_util.h"
 #include "tests/testing/order_check.h"
 
@@ -27,22 +28,7 @@ using dpnav::testing::CountLines;
 using dpnav::testing::RunCommand;
 using dpnav::testing::SourcePath;
 
-class CliDriveFlagsTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    server_ = dpnav::testing::StartLoopbackServer({});
-    ASSERT_NE(server_, nullptr);
-    auto r = Dpnav({"register", SourcePath("examples/maps/warehouse.json")});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    id_ = std::string(absl::StripTrailingAsciiWhitespace(r.out));
-  }
-  CommandResult Dpnav(std::vector<std::string> args) {
-    args.insert(args.begin(), {CliBinary(), "--server", server_->address()});
-    return RunCommand(args);
-  }
-  std::unique_ptr<server::Server> server_;
-  std::string id_;
-};
+class CliDriveFlagsTest : public dpnav::testing::CliLoopbackTest {};
 
 TEST_F(CliDriveFlagsTest, TurningRadiusGivesArcs) {
   auto r = Dpnav({"plan", "--map", id_, "--from", "500,500", "--to", "19500,11500",

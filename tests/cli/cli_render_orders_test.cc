@@ -25,6 +25,7 @@
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/server.h"
+#include "tests/cli/cli_loopback_fixture.h"
 #include "tests/client/client_test_util.h"
 #include "tests/testing/order_check.h"
 #include "tests/testing/svg_check.h"
@@ -93,26 +94,12 @@ std::vector<double> Numbers(const std::string& text) {
   return out;
 }
 
-class CliRenderOrdersTest : public ::testing::Test {
+class CliRenderOrdersTest : public dpnav::testing::CliLoopbackTest {
  protected:
-  void SetUp() override {
-    server_ = dpnav::testing::StartLoopbackServer({});
-    ASSERT_NE(server_, nullptr);
-    auto r = Dpnav({"register", SourcePath("examples/maps/warehouse.json")});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    id_ = std::string(absl::StripTrailingAsciiWhitespace(r.out));
-  }
-  CommandResult Dpnav(std::vector<std::string> args) {
-    args.insert(args.begin(), {CliBinary(), "--server", server_->address()});
-    return RunCommand(args);
-  }
   std::vector<std::string> RenderArgs(const std::string& out) {
     return {"render",      "--map",     id_,       "--from", "500,500", "--to",
             "19500,11500", "--planner", "dp_plus", "--out",  out};
   }
-  std::unique_ptr<server::Server> server_;
-  std::string id_;
-  TempDir dir_;
 };
 
 // Checks the order's waypoint marks and deviation shapes in the picture.

@@ -14,36 +14,23 @@
 #include "absl/strings/str_join.h"
 #include "dpnav/client.h"
 #include "dpnav/v1/record.pb.h"
-#include "google/protobuf/io/zero_copy_stream_impl.h"
-#include "google/protobuf/util/delimited_message_util.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "server/server.h"
 #include "tests/client/client_test_util.h"
+#include "tests/client/replay_records.h"
 
 namespace dpnav {
 namespace {
 
 using dpnav::testing::LoadtestBinary;
+using dpnav::testing::ReadRecords;
 using dpnav::testing::ReadWholeFile;
 using dpnav::testing::RunCommand;
 using dpnav::testing::SourcePath;
 using dpnav::testing::TempDir;
 
 const std::string kWarehouse = SourcePath("examples/maps/warehouse.json");
-
-std::vector<v1::RecordedRequest> ReadRecords(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  google::protobuf::io::IstreamInputStream stream(&in);
-  std::vector<v1::RecordedRequest> out;
-  for (;;) {
-    v1::RecordedRequest r;
-    bool clean_eof = false;
-    if (!google::protobuf::util::ParseDelimitedFromZeroCopyStream(&r, &stream, &clean_eof)) break;
-    out.push_back(std::move(r));
-  }
-  return out;
-}
 
 int64_t Sum(const nlohmann::json& counts) {
   int64_t s = 0;

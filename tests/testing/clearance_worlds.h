@@ -1,15 +1,19 @@
 // Test geometry for the clearance planners (clearance_plan_test,
 // clearance_dial_test): a rectangle world's exact distance from a point to
 // its obstacles and border, written here independently of core's
-// MinClearance, and the wall world those tests plan across. Plain inline
-// functions: thread-safe.
+// MinClearance, the wall world those tests plan across, and a world prepared
+// with its grown copy. Plain inline functions: thread-safe.
 #ifndef DPNAV_TESTS_TESTING_CLEARANCE_WORLDS_H_
 #define DPNAV_TESTS_TESTING_CLEARANCE_WORLDS_H_
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
+#include "absl/status/statusor.h"
+#include "core/planning/clearance_plan.h"
 #include "core/planning/map.h"
+#include "core/planning/prepared_map.h"
 
 namespace dpnav::testing {
 
@@ -40,6 +44,23 @@ inline RectWorld GappedWall(bool wide_gap) {
     w.obstacles.push_back({Vec2(48, 32), Vec2(52, 60)});
   }
   return w;
+}
+
+// `w` prepared as it is and grown by c (ClearanceMap), as the clearance
+// planners take them; null pointers when either fails.
+struct ClearanceMaps {
+  std::shared_ptr<const PreparedMap> base, grown;
+};
+inline ClearanceMaps PrepareForClearance(const RectWorld& w, double c) {
+  ClearanceMaps m;
+  auto base = PreparedMap::Create(w, {});
+  auto cmap = ClearanceMap(w, c);
+  if (!base.ok() || !cmap.ok()) return m;
+  auto grown = PreparedMap::Create(*cmap, {});
+  if (!grown.ok()) return m;
+  m.base = *base;
+  m.grown = *grown;
+  return m;
 }
 
 }  // namespace dpnav::testing

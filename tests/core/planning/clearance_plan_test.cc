@@ -62,16 +62,13 @@ struct Planned {
 
 Planned PlanAndCheck(const RectWorld& w, const Vec2& s, const Vec2& g, double c) {
   Planned out;
-  auto base = PreparedMap::Create(w, {});
-  EXPECT_TRUE(base.ok());
-  auto cmap = ClearanceMap(w, c);
-  EXPECT_TRUE(cmap.ok());
-  auto grown = PreparedMap::Create(*cmap, {});
-  EXPECT_TRUE(grown.ok());
+  const testing::ClearanceMaps maps = testing::PrepareForClearance(w, c);
+  EXPECT_NE(maps.grown, nullptr);
+  if (maps.grown == nullptr) return out;
   PlanRequest req;
   req.start = s;
   req.goal = g;
-  auto r = PlanWithClearance(**base, **grown, req, c);
+  auto r = PlanWithClearance(*maps.base, *maps.grown, req, c);
   EXPECT_TRUE(r.ok()) << r.status();
   out.r = *r;
   const Polyline& path = r->result.path;

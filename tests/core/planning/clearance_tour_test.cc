@@ -15,19 +15,10 @@
 #include "core/planning/prepared_map.h"
 #include "gtest/gtest.h"
 #include "testing/brute_force.h"
+#include "testing/clearance_worlds.h"
 
 namespace dpnav {
 namespace {
-
-double PointDistance(const RectWorld& w, const Vec2& p) {
-  double d = std::min({p.x(), w.width - p.x(), p.y(), w.height - p.y()});
-  for (const Box& b : w.obstacles) {
-    const double dx = std::max({b.min.x() - p.x(), 0.0, p.x() - b.max.x()});
-    const double dy = std::max({b.min.y() - p.y(), 0.0, p.y() - b.max.y()});
-    d = std::min(d, std::hypot(dx, dy));
-  }
-  return std::max(d, 0.0);
-}
 
 double ToSegment(const Vec2& q, const Vec2& a, const Vec2& b) {
   const Vec2 d = b - a;
@@ -39,7 +30,7 @@ double ToSegment(const Vec2& q, const Vec2& a, const Vec2& b) {
 // The least distance of segment a-b (free: it does not enter a box) to the
 // boxes and the border: the border's at an end, a box's at an end or a corner.
 double SegmentDistance(const RectWorld& w, const Vec2& a, const Vec2& b) {
-  double d = std::min(PointDistance(w, a), PointDistance(w, b));
+  double d = std::min(testing::RectDistance(w, a), testing::RectDistance(w, b));
   for (const Box& o : w.obstacles) {
     for (const Vec2& q : {o.min, o.max, Vec2(o.min.x(), o.max.y()), Vec2(o.max.x(), o.min.y())}) {
       d = std::min(d, ToSegment(q, a, b));
@@ -102,7 +93,7 @@ struct Lattice {
     label.assign(nx * ny, -2);
     for (int j = 0; j < ny; ++j) {
       for (int i = 0; i < nx; ++i) {
-        if (PointDistance(w, Vec2(i * h, j * h)) < c) label[j * nx + i] = -1;
+        if (testing::RectDistance(w, Vec2(i * h, j * h)) < c) label[j * nx + i] = -1;
       }
     }
     int next = 0;
@@ -171,23 +162,6 @@ TourRequest GapTour() {
   return t;
 }
 
-struct Maps {
-  std::shared_ptr<const PreparedMap> base, grown;
-};
-
-Maps Prepare(const RectWorld& w, double c) {
-  Maps m;
-  auto base = PreparedMap::Create(w, {});
-  EXPECT_TRUE(base.ok());
-  auto cmap = ClearanceMap(w, c);
-  EXPECT_TRUE(cmap.ok());
-  auto grown = PreparedMap::Create(*cmap, {});
-  EXPECT_TRUE(grown.ok());
-  m.base = *base;
-  m.grown = *grown;
-  return m;
-}
-
 bool InPassage(const std::vector<ClearancePassage>& f, size_t segment) {
   for (const ClearancePassage& p : f) {
     if (static_cast<int>(segment) >= p.first_vertex && static_cast<int>(segment) < p.last_vertex) {
@@ -226,7 +200,7 @@ TEST(ClearanceTourTest, OnlyTheGapFallsBackAndEveryRegionIsVisited) {
   const RectWorld w = GapWorld();
   const double c = 5;
   const TourRequest tour = GapTour();
-  const Maps m = Prepare(w, c);
+  const testing::ClearanceMaps m = testing::PrepareForClearance(w, c);
   const Lattice lattice(w, c, 0.25);
   ASSERT_NE(lattice.At(tour.start), lattice.At(tour.goal.centre));  // The gap is needed.
   auto r = PlanTourWithClearance(*m.base, *m.grown, tour, c);
@@ -271,7 +245,7 @@ TEST(ClearanceTourTest, TheWideRoomKeepsCWhereTheWholeTourFallbackDidNot) {
   const RectWorld w = GapWorld();
   const double c = 5;
   const TourRequest tour = GapTour();
-  const Maps m = Prepare(w, c);
+  const testing::ClearanceMaps m = testing::PrepareForClearance(w, c);
   const TourResult whole = PlanTour(*m.base, tour);
   ASSERT_TRUE(whole.ok());
   auto r = PlanTourWithClearance(*m.base, *m.grown, tour, c);
@@ -283,7 +257,7 @@ TEST(ClearanceTourTest, TheWideRoomKeepsCWhereTheWholeTourFallbackDidNot) {
       const int n = std::max(1, static_cast<int>(std::ceil((path[i + 1] - path[i]).norm() / 0.01)));
       for (int k = 0; k <= n; ++k) {
         const Vec2 p = path[i] + (path[i + 1] - path[i]) * (static_cast<double>(k) / n);
-        if (p.x() < 50) least = std::min(least, PointDistance(w, p));
+        if (p.x() < 50) least = std::min(least, testing::RectDistance(w, p));
       }
     }
     return least;
@@ -297,7 +271,7 @@ TEST(ClearanceTourTest, AnUnreachableWaypointKeepsThePartialTour) {
   const double c = 5;
   TourRequest tour = GapTour();
   tour.waypoints[2] = {Vec2(30, 30), 0, 0};  // Inside the pillar.
-  const Maps m = Prepare(w, c);
+  const testing::ClearanceMaps m = testing::PrepareForClearance(w, c);
   auto r = PlanTourWithClearance(*m.base, *m.grown, tour, c);
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_EQ(r->tour.outcome, PlanOutcome::kNoPath);
@@ -313,7 +287,7 @@ TEST(ClearanceTourTest, AWideWayNeedsNoFallback) {
   w.obstacles[1].min = Vec2(58, 45);  // The gap is now y in [28, 45].
   const double c = 5;
   const TourRequest tour = GapTour();
-  const Maps m = Prepare(w, c);
+  const testing::ClearanceMaps m = testing::PrepareForClearance(w, c);
   auto r = PlanTourWithClearance(*m.base, *m.grown, tour, c);
   ASSERT_TRUE(r.ok() && r->tour.ok());
   EXPECT_TRUE(r->fallbacks.empty());
@@ -323,7 +297,7 @@ TEST(ClearanceTourTest, AWideWayNeedsNoFallback) {
 
 TEST(ClearanceTourTest, StoppedIsTheTourOutcome) {
   const RectWorld w = GapWorld();
-  const Maps m = Prepare(w, 5);
+  const testing::ClearanceMaps m = testing::PrepareForClearance(w, 5);
   const StopCondition expired(absl::InfinitePast(), nullptr);
   auto r = PlanTourWithClearance(*m.base, *m.grown, GapTour(), 5, expired);
   if (r.ok()) {
@@ -343,7 +317,7 @@ TEST(ClearanceTourTest, StoppedIsTheTourOutcome) {
 
 TEST(ClearanceTourTest, BadClearanceIsInvalidArgument) {
   const RectWorld w = GapWorld();
-  const Maps m = Prepare(w, 5);
+  const testing::ClearanceMaps m = testing::PrepareForClearance(w, 5);
   for (double c : {0.0, -1.0, std::nan("")}) {
     EXPECT_EQ(PlanTourWithClearance(*m.base, *m.grown, GapTour(), c).status().code(),
               absl::StatusCode::kInvalidArgument);
