@@ -6,8 +6,8 @@
 #include <utility>
 
 #include "absl/time/clock.h"
+#include "core/planning/clearance_dial.h"
 #include "core/planning/internal/clearance_stitch.h"
-#include "core/planning/path_clearance.h"
 
 namespace dpnav {
 namespace {
@@ -78,17 +78,6 @@ std::vector<DeviationRegion> PassedRegions(const TourRequest& tour, const TourRe
   return regions;
 }
 
-// The whole path one fallback passage: what is left when a pass point could
-// not be kept (it always can: the pass points are vertices of the tour).
-ClearancePassage Whole(const PreparedMap& base, const Polyline& path) {
-  ClearancePassage p;
-  p.last_vertex = static_cast<int>(path.size()) - 1;
-  p.from = path.front();
-  p.to = path.back();
-  p.clearance = MinClearance(base.map(), path).clearance;
-  return p;
-}
-
 }  // namespace
 
 absl::StatusOr<ClearanceTourResult> PlanTourWithClearance(const PreparedMap& base,
@@ -117,7 +106,9 @@ absl::StatusOr<ClearanceTourResult> PlanTourWithClearance(const PreparedMap& bas
       out.tour.path = std::move(s.path);
       out.fallbacks = std::move(s.fallbacks);
     } else {
-      out.fallbacks = {Whole(base, out.tour.path)};
+      // A pass point could not be kept (it always can: they are vertices of
+      // the tour): the whole path is one fallback passage.
+      out.fallbacks = {WholePathPassage(base.map(), out.tour.path)};
     }
     out.tour.length = PathLength(out.tour.path);
   }
